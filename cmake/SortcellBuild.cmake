@@ -1,0 +1,26 @@
+# Output folders mirror the install layout, so the kernel finds its plugins
+# the same way in the build tree and after `cmake --install`.
+set(SORTCELL_PLUGIN_SUBDIR "${CMAKE_INSTALL_LIBDIR}/sortcell/plugins")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+add_library(sortcell_warnings INTERFACE)
+target_compile_options(sortcell_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+if(SORTCELL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# sortcell_target_defaults(<target>): the project's warnings on one of its own targets.
+function(sortcell_target_defaults target)
+  target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:sortcell_warnings>)
+endfunction()
