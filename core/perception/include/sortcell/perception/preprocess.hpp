@@ -1,0 +1,98 @@
+// Pre-processing shared by the recognisers: frame change, work-area crop, table
+// plane removal, down-sampling, outlier removal and clustering. Functions take a
+// cloud plus the indices of the points that take part, so an organised frame keeps
+// its image grid until the last step that needs it.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <pcl/types.h>
+
+#include "sortcell/result.hpp"
+#include "sortcell/types.hpp"
+
+namespace sortcell::perception {
+
+using Indices = pcl::Indices;
+using Clusters = std::vector<Indices>;
+
+// An axis-aligned box in the robot frame (the table's work area, with heights).
+struct WorkArea {
+  Eigen::Vector3d min{0.25, -0.45, -0.02};
+  Eigen::Vector3d max{0.85, 0.45, 0.30};
+};
+
+// The work area above a cell's table: its footprint, from `below` under the top to
+// `above` over it.
+WorkArea work_area(const CellGeometry& cell, double below = 0.02, double above = 0.30);
+
+// The frame's cloud moved into the robot frame. Width, height and NaN points are
+// kept, so the result is still organised when the input was.
+Cloud::Ptr to_robot_frame(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_camera);
+
+// Indices of the finite points (x, y, z all finite).
+Indices finite_points(const Cloud& cloud);
+
+// Indices of the finite points inside the box.
+Indices crop(const Cloud& cloud, const WorkArea& area);
+
+struct PlaneOptions {
+  double distance = 0.008;                 // inlier distance to the plane (m)
+  int max_iterations = 200;                // RANSAC iterations
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // expected normal (robot up)
+  double max_tilt_deg = 15.0;              // allowed angle between normal and axis; <=0: any plane
+  double min_inlier_fraction = 0.10;       // of the given points, else "no plane"
+  std::uint32_t seed = 42;                 // RANSAC seed: deterministic results
+};
+
+// A plane n.p + d = 0 with |n| = 1 and n oriented along `axis` (pointing up).
+struct Plane {
+  Eigen::Vector4d coefficients = Eigen::Vector4d(0, 0, 1, 0);
+  Indices inliers;
+  double signed_distance(const Eigen::Vector3d& p) const {
+    return coefficients.head<3>().dot(p) + coefficients[3];
+  }
+};
+
+// RANSAC plane fit over `indices` (subsampled internally when there are many),
+// refined by least squares on the inliers. An error when no plane holds enough points.
+Result<Plane> fit_plane(const Cloud& cloud, const Indices& indices, const PlaneOptions& options);
+
+// The points whose height above the plane lies in (min_height, max_height].
+Indices above_plane(const Cloud& cloud, const Indices& indices, const Plane& plane,
+                    double min_height, double max_height);
+
+// Voxel-grid down-sampling of the selected points (centroid per voxel; colour averaged).
+Cloud::Ptr voxel_grid(const Cloud& cloud, const Indices& indices, double leaf);
+
+// Statistical outlier removal: drops points whose mean distance to their k nearest
+// neighbours exceeds the global mean by more than stddev_mul standard deviations.
+Indices remove_outliers(const Cloud& cloud, const Indices& indices, int mean_k,
+                        double stddev_mul);
+
+struct ClusterOptions {
+  double tolerance = 0.008;   // largest gap between neighbouring points of one cluster (m)
+  int pixel_radius = 2;       // organised clusters: neighbourhood on the image grid (pixels)
+  int min_size = 30;          // clusters with fewer points are dropped
+  int max_size = 200000;      // clusters with more points are dropped
+};
+
+// Connected components on the image grid of an organised cloud: two selected pixels
+// within `pixel_radius` of each other join when their 3D distance is below `tolerance`.
+// Linear in the number of points. Clusters are sorted by size, largest first.
+Clusters organised_clusters(const Cloud& organised, const Indices& indices,
+                            const ClusterOptions& options);
+
+// Euclidean clustering with a k-d tree, for clouds without an image grid.
+Clusters euclidean_clusters(const Cloud& cloud, const Indices& indices,
+                            const ClusterOptions& options);
+
+// organised_clusters when the cloud is organised (height > 1), else euclidean_clusters.
+Clusters cluster(const Cloud& cloud, const Indices& indices, const ClusterOptions& options);
+
+// The selected points copied into a new unorganised cloud.
+Cloud::Ptr extract(const Cloud& cloud, const Indices& indices);
+
+}  // namespace sortcell::perception
