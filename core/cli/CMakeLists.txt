@@ -1,5 +1,6 @@
 add_executable(sortcell
   main.cpp
+  cli_support.cpp
   cmd_plugins.cpp
   cmd_config.cpp)
 target_link_libraries(sortcell PRIVATE sortcell_kernel CLI11::CLI11)

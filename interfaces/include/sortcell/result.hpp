@@ -5,6 +5,7 @@
 #include <string>
 #include <utility>
 #include <variant>
+#include <vector>
 
 namespace sortcell {
 
@@ -66,11 +67,21 @@ struct Diagnostic {
   std::string format() const {
     std::string out = file;
     if (line > 0) {
-      out += ":" + std::to_string(line);
-      if (column > 0) out += ":" + std::to_string(column);
+      out.append(":").append(std::to_string(line));
+      if (column > 0) out.append(":").append(std::to_string(column));
     }
-    return out + ": error: " + message;
+    return out.append(": error: ").append(message);
   }
 };
+
+// Several diagnostics as one Error, one per line.
+inline Error to_error(const std::vector<Diagnostic>& diagnostics) {
+  std::string text;
+  for (const auto& d : diagnostics) {
+    if (!text.empty()) text.push_back('\n');
+    text.append(d.format());
+  }
+  return Error{text};
+}
 
 }  // namespace sortcell

@@ -103,3 +103,9 @@ class Cell {
 };
 
 }  // namespace sortcell::kernel
+
+namespace sortcell::kernel {
+// A logger that writes where the kernel's default logger writes, named `name`
+// (one registry in the process: spdlog is a shared library).
+std::shared_ptr<spdlog::logger> make_logger(const std::string& name);
+}  // namespace sortcell::kernel
