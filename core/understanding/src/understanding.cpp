@@ -1,0 +1,420 @@
+// Syntax pre-processing, the syntax tree and semantic analysis.
+#include "sortcell/understanding/understanding.hpp"
+
+#include <algorithm>
+
+#include "lexical.hpp"
+#include "text.hpp"
+
+namespace sortcell::understanding {
+
+Viewpoint viewpoint_from_string(std::string_view name) {
+  return name == "operator" ? Viewpoint::Operator : Viewpoint::Robot;
+}
+
+std::string swap_side(const std::string& location, Viewpoint viewpoint) {
+  if (viewpoint != Viewpoint::Operator) return location;
+  if (location == "left") return "right";
+  if (location == "right") return "left";
+  return location;
+}
+
+Result<Understanding> Understanding::load(const std::filesystem::path& dir) {
+  Understanding u;
+  for (const char* language : {"en", "zh"}) {
+    const auto path = dir / (std::string(language) + ".yaml");
+    auto lexicon = load_lexicon(path);
+    if (!lexicon) return lexicon.error();
+    if (lexicon->language() != language)
+      return make_error(Diagnostic{path.string(), 0, 0,
+                                   "the file says 'language: " + lexicon->language() +
+                                       "', expected '" + language + "'"}
+                            .format());
+    u.lexicons_.emplace(language, std::move(*lexicon));
+  }
+  u.en_spelling_ = std::make_shared<const SpellIndex>(u.lexicons_.at("en"));
+  return u;
+}
+
+const Lexicon& Understanding::lexicon(const std::string& language) const {
+  auto it = lexicons_.find(language);
+  return it != lexicons_.end() ? it->second : lexicons_.at("en");
+}
+
+namespace {
+
+std::string pick_language(std::string_view text, const std::string& lang) {
+  if (lang == "en" || lang == "zh") return lang;
+  for (char32_t c : decode_utf8(text))
+    if (is_cjk(c)) return "zh";
+  return "en";
+}
+
+bool is_head(WordClass c) {
+  return c == WordClass::Object || c == WordClass::Category || c == WordClass::Container ||
+         c == WordClass::LocalityNoun || c == WordClass::Surface || c == WordClass::Pronoun;
+}
+
+bool is_modifier(WordClass c) {
+  return c == WordClass::Quantity || c == WordClass::Number || c == WordClass::Ordinal ||
+         c == WordClass::Colour || c == WordClass::Size || c == WordClass::Location;
+}
+
+bool has_reading(const Token& t, WordClass c) {
+  return std::any_of(t.readings.begin(), t.readings.end(),
+                     [&](const LexEntry& e) { return e.word_class == c; });
+}
+
+void choose_reading(Token& t, WordClass c) {
+  auto it = std::find_if(t.readings.begin(), t.readings.end(),
+                         [&](const LexEntry& e) { return e.word_class == c; });
+  if (it == t.readings.end()) return;
+  std::rotate(t.readings.begin(), it, it + 1);
+  t.word_class = t.readings.front().word_class;
+  t.value = t.readings.front().value;
+  t.category = t.readings.front().category;
+}
+
+// A noun phrase while it is being built.
+struct Phrase {
+  std::vector<const Token*> modifiers;
+  const Token* head = nullptr;
+  const Token* unknown_head = nullptr;  // an unknown word in a noun's place
+  const Token* marker = nullptr;        // the preposition before it
+  bool postposition = false;            // closed by 里/上 (Chinese)
+  std::string role;
+
+  bool empty() const { return modifiers.empty() && !head && !unknown_head; }
+  bool has(WordClass c) const {
+    return std::any_of(modifiers.begin(), modifiers.end(),
+                       [&](const Token* t) { return t->word_class == c; });
+  }
+  std::optional<std::string> first(WordClass c) const {
+    for (const Token* t : modifiers)
+      if (t->word_class == c) return t->value;
+    return std::nullopt;
+  }
+  WordClass marker_class() const { return marker ? marker->word_class : WordClass::Drop; }
+  std::optional<WordClass> head_class() const {
+    if (head) return head->word_class;
+    if (unknown_head) return WordClass::Object;
+    return std::nullopt;
+  }
+  bool plural() const { return head && head->plural; }
+};
+
+const char* modifier_kind(WordClass c) {
+  switch (c) {
+    case WordClass::Colour: return "colour";
+    case WordClass::Size: return "size";
+    case WordClass::Quantity: return "quantity";
+    case WordClass::Number: return "number";
+    case WordClass::Ordinal: return "ordinal";
+    case WordClass::Location: return "locality";
+    default: return "modifier";
+  }
+}
+
+// An unknown English word used as a noun: its likely singular.
+std::string unknown_lemma(const Token& t) {
+  std::string w = t.surface;
+  if (w.size() > 4 && w.compare(w.size() - 3, 3, "ies") == 0) return w.substr(0, w.size() - 3) + "y";
+  if (w.size() > 3 && w.back() == 's' && w[w.size() - 2] != 's') w.pop_back();
+  return w;
+}
+
+bool alphabetic(const std::string& w) {
+  return !w.empty() && std::all_of(w.begin(), w.end(), [](char c) { return c >= 'a' && c <= 'z'; });
+}
+
+std::optional<int> quantity_of(const Phrase& p) {
+  for (const Token* t : p.modifiers) {
+    if (t->word_class == WordClass::Number) {
+      return std::stoi(t->value);
+    }
+    if (t->word_class == WordClass::Quantity && t->value == "all") return kQuantityAll;
+  }
+  for (const Token* t : p.modifiers) {
+    if (t->word_class != WordClass::Quantity) continue;
+    if (t->value == "one") return 1;
+    if (t->value == "definite") return p.plural() ? kQuantityAll : 1;
+  }
+  if (p.plural()) return kQuantityAll;
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::vector<Token> Understanding::tokenise(std::string_view text, const std::string& language) const {
+  if (language == "zh")
+    return lex_chinese(text, lexicon("zh"), lexicon("en"), *en_spelling_, nullptr);
+  return lex_english(text, lexicon("en"), *en_spelling_, nullptr);
+}
+
+Analysis Understanding::analyse(std::string_view text, std::string lang, Viewpoint viewpoint) const {
+  Analysis a;
+  Command& cmd = a.command;
+  cmd.text = std::string(text);
+  cmd.language = pick_language(text, lang);
+  a.tokens = cmd.language == "zh"
+                 ? lex_chinese(text, lexicon("zh"), lexicon("en"), *en_spelling_, &a.corrected)
+                 : lex_english(text, lexicon("en"), *en_spelling_, &a.corrected);
+
+  // Syntax pre-processing: drop irrelevant modifiers; classifiers belong to their number.
+  std::vector<Token> kept;
+  for (const Token& t : a.tokens) {
+    if (!t.known) {
+      a.unknown.push_back(t.surface);
+      kept.push_back(t);
+    } else if (t.boundary) {
+      kept.push_back(t);
+    } else if (t.word_class == WordClass::Drop) {
+      a.dropped.push_back(t.surface);
+    } else if (t.word_class != WordClass::Classifier) {
+      kept.push_back(t);
+    }
+  }
+  auto next_known = [&](std::size_t k) -> const Token* {
+    for (std::size_t j = k + 1; j < kept.size(); ++j)
+      if (kept[j].known) return &kept[j];
+    return nullptr;
+  };
+  // "orange" is a colour when it modifies a noun, else the fruit.
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    Token& t = kept[k];
+    if (!(has_reading(t, WordClass::Colour) && has_reading(t, WordClass::Object))) continue;
+    const Token* next = next_known(k);
+    const bool modifies = next && !next->boundary &&
+                          (is_head(next->word_class) || next->word_class == WordClass::Colour ||
+                           next->word_class == WordClass::Size);
+    choose_reading(t, modifies ? WordClass::Colour : WordClass::Object);
+  }
+
+  auto any = [&](WordClass c, const char* value = nullptr) {
+    return std::any_of(kept.begin(), kept.end(), [&](const Token& t) {
+      return t.known && t.word_class == c && (!value || t.value == value);
+    });
+  };
+
+  // Intents besides sorting.
+  const bool rule_noun = any(WordClass::RuleNoun);
+  if (any(WordClass::Stop)) {
+    cmd.intent = Intent::Stop;
+  } else if (any(WordClass::ForgetVerb, "rules") || (rule_noun && any(WordClass::ForgetVerb))) {
+    cmd.intent = Intent::ForgetRules;
+    if (!any(WordClass::Quantity, "all")) {
+      for (std::size_t k = 0; k < kept.size(); ++k) {
+        const Token& t = kept[k];
+        const Token* next = k + 1 < kept.size() ? &kept[k + 1] : nullptr;
+        const bool numbered = next && next->word_class == WordClass::Number;
+        if (t.word_class == WordClass::Ordinal && !t.value.empty()) {
+          cmd.rule_index = std::stoi(t.value);
+        } else if ((t.word_class == WordClass::Ordinal || t.word_class == WordClass::RuleNoun) &&
+                   numbered) {
+          cmd.rule_index = std::stoi(next->value);
+        }
+        if (cmd.rule_index) break;
+      }
+    }
+  } else if (any(WordClass::ListVerb, "rules") ||
+             (rule_noun && !any(WordClass::PlaceVerb))) {
+    cmd.intent = Intent::ListRules;
+  } else if (any(WordClass::Status)) {
+    cmd.intent = Intent::Status;
+  }
+
+  // Noun phrases: modifiers up to a head noun; prepositions mark the next phrase.
+  std::vector<Phrase> phrases;
+  Phrase cur;
+  const Token* pending = nullptr;
+  const Token* verb = nullptr;
+  std::vector<const Token*> other_verbs;
+  auto close = [&] {
+    if (!cur.empty()) phrases.push_back(cur);
+    cur = Phrase{};
+  };
+  auto start = [&] {
+    if (cur.empty()) {
+      cur.marker = pending;
+      pending = nullptr;
+    }
+  };
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    const Token& t = kept[k];
+    if (!t.known) {
+      // An unknown word where a noun belongs ("the red kiwano in ...") is kept as a noun.
+      const Token* next = next_known(k);
+      const bool noun_place = !cur.head && !cur.unknown_head && !cur.modifiers.empty() &&
+                              (!next || next->boundary ||
+                               !(is_head(next->word_class) || is_modifier(next->word_class)));
+      if (cmd.language == "en" && noun_place && alphabetic(t.surface)) {
+        cur.unknown_head = &t;
+        close();
+      }
+      continue;
+    }
+    if (t.boundary || t.word_class == WordClass::Conjunction) {
+      close();
+      if (t.boundary) pending = nullptr;
+      continue;
+    }
+    switch (t.word_class) {
+      case WordClass::DestMarker:
+      case WordClass::SourceMarker:
+      case WordClass::ObjectMarker:
+        close();
+        pending = &t;
+        break;
+      case WordClass::Postposition:
+        if (!cur.empty()) {
+          cur.postposition = true;
+          close();
+        } else if (!phrases.empty()) {
+          phrases.back().postposition = true;
+        }
+        break;
+      case WordClass::PlaceVerb:
+      case WordClass::ForgetVerb:
+      case WordClass::OtherVerb:
+        close();
+        if (t.word_class == WordClass::OtherVerb) {
+          other_verbs.push_back(&t);
+        } else if (!verb) {
+          verb = &t;
+        }
+        break;
+      default:
+        if (is_modifier(t.word_class)) {
+          if (cur.head || cur.unknown_head) close();
+          start();
+          cur.modifiers.push_back(&t);
+        } else if (is_head(t.word_class)) {
+          if (cur.head || cur.unknown_head) close();
+          start();
+          cur.head = &t;
+        } else {
+          close();  // list verbs, rule nouns, status words: not part of a noun phrase
+        }
+    }
+  }
+  close();
+
+  // Roles of the phrases.
+  for (Phrase& p : phrases) {
+    const auto hc = p.head_class();
+    const bool to = p.marker_class() == WordClass::DestMarker || p.postposition;
+    const bool described = p.has(WordClass::Colour) || p.has(WordClass::Size);
+    if (p.marker_class() == WordClass::SourceMarker || hc == WordClass::Surface) {
+      p.role = "source";
+    } else if (hc == WordClass::Container) {
+      p.role = p.marker_class() == WordClass::ObjectMarker ? "object" : "destination";
+    } else if (hc == WordClass::LocalityNoun ||
+               (!hc && p.has(WordClass::Location) && !described)) {
+      p.role = "destination";
+    } else if (to && (hc == WordClass::Object || hc == WordClass::Category)) {
+      p.role = "destination";  // a thing named as the destination: not a container
+    } else if (hc == WordClass::Object || hc == WordClass::Category) {
+      p.role = "object";
+    } else if (described) {
+      p.role = to ? "destination" : "object";  // "the red ones"
+    } else {
+      p.role = "other";  // pronouns, dangling quantities ("都")
+    }
+  }
+  auto find_role = [&](const char* role) -> Phrase* {
+    for (Phrase& p : phrases)
+      if (p.role == role) return &p;
+    return nullptr;
+  };
+  // "put the box in the basket": of two containers, the unmarked one is the object.
+  if (!find_role("object")) {
+    const auto destinations = std::count_if(phrases.begin(), phrases.end(),
+                                            [](const Phrase& p) { return p.role == "destination"; });
+    for (Phrase& p : phrases) {
+      if (destinations > 1 && p.role == "destination" && p.head_class() == WordClass::Container &&
+          !p.marker && !p.postposition) {
+        p.role = "object";
+        break;
+      }
+    }
+  }
+
+  Phrase* object = find_role("object");
+  Phrase* destination = find_role("destination");
+  if (object) {
+    if (object->head) {
+      cmd.object.name = object->head->value;
+    } else if (object->unknown_head) {
+      cmd.object.name = unknown_lemma(*object->unknown_head);
+      a.notes.push_back("'" + object->unknown_head->surface + "' is not a known object");
+    }
+    cmd.object.colour = object->first(WordClass::Colour);
+    cmd.object.size = object->first(WordClass::Size);
+    cmd.object.quantity = quantity_of(*object);
+    if (object->has(WordClass::Location))
+      a.notes.push_back("the location of the object to sort is not used");
+    if (object->head && object->head->word_class == WordClass::Pronoun && !object->head->plural)
+      cmd.object.name.reset();
+  }
+  // A quantity standing alone ("红苹果都放到...") counts for the object.
+  for (const Phrase& p : phrases) {
+    if (p.role != "other" || p.head || !object || cmd.object.quantity) continue;
+    cmd.object.quantity = quantity_of(p);
+  }
+  if (destination) {
+    if (destination->head && destination->head->word_class != WordClass::LocalityNoun)
+      cmd.destination.name = destination->head->value;
+    if (destination->unknown_head) cmd.destination.name = unknown_lemma(*destination->unknown_head);
+    cmd.destination.location = destination->first(WordClass::Location);
+    // "the basket on the left": the location may come in a phrase of its own.
+    for (const Phrase& p : phrases)
+      if (!cmd.destination.location && p.role == "destination")
+        cmd.destination.location = p.first(WordClass::Location);
+    if (destination->has(WordClass::Colour))
+      a.notes.push_back("the colour of the destination is not used");
+    if (cmd.destination.location)
+      cmd.destination.location = swap_side(*cmd.destination.location, viewpoint);
+  }
+  if (cmd.intent == Intent::Unknown) {
+    const bool placing = verb != nullptr;
+    if (placing || (other_verbs.empty() && (object || destination))) {
+      cmd.intent = Intent::Sort;
+    } else if (!other_verbs.empty()) {
+      a.notes.push_back("'" + other_verbs.front()->surface + "' is not an action of this cell");
+    }
+  }
+  if (cmd.intent != Intent::Sort) {
+    cmd.object = {};
+    cmd.destination = {};
+  }
+  cmd.complete = cmd.intent == Intent::Sort && cmd.object.name && cmd.destination.location;
+
+  // The syntax tree: the verb as root, noun phrases as its children.
+  a.tree.kind = "command";
+  if (verb) {
+    a.tree.word = verb->surface;
+    a.tree.value = verb->value;
+  }
+  for (const Token* v : other_verbs) a.tree.children.push_back({"verb", "other", v->surface, v->value, {}});
+  for (const Phrase& p : phrases) {
+    SyntaxNode np{"np", p.role, "", "", {}};
+    if (p.head) np.word = p.head->surface, np.value = p.head->value;
+    if (p.unknown_head) np.word = p.unknown_head->surface, np.value = unknown_lemma(*p.unknown_head);
+    if (p.marker)
+      np.children.push_back({"marker", to_string(p.marker->word_class), p.marker->surface, "", {}});
+    for (const Token* m : p.modifiers)
+      np.children.push_back({modifier_kind(m->word_class), "", m->surface, m->value, {}});
+    a.tree.children.push_back(std::move(np));
+  }
+  return a;
+}
+
+Command Understanding::understand(std::string_view text, std::string lang, Viewpoint viewpoint) const {
+  return analyse(text, std::move(lang), viewpoint).command;
+}
+
+SyntaxTree Understanding::tree(std::string_view text, std::string lang) const {
+  return analyse(text, std::move(lang)).tree;
+}
+
+}  // namespace sortcell::understanding
