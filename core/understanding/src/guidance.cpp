@@ -127,10 +127,12 @@ int total(const std::vector<ObjectGroup>& groups) {
 std::string here_are(const std::vector<std::string>& objects, const std::vector<std::string>& containers,
                      int object_count, const Lexicon& lexicon) {
   if (zh(lexicon)) {
-    std::string out = "这里有" + join_list(objects, "zh");
-    if (!containers.empty())
-      out += (objects.empty() ? "" : "，以及") + join_list(containers, "zh");
-    return out;
+    // "A、B，以及C": with containers to follow, 以及 is the list's one conjunction.
+    std::string objects_text;
+    for (std::size_t i = 0; i < objects.size(); ++i)
+      objects_text += (i == 0 ? "" : "、") + objects[i];
+    if (containers.empty()) return "这里有" + join_list(objects, "zh");
+    return "这里有" + objects_text + (objects.empty() ? "" : "，以及") + join_list(containers, "zh");
   }
   std::vector<std::string> all = objects;
   all.insert(all.end(), containers.begin(), containers.end());
