@@ -1,0 +1,13 @@
+add_executable(test_scene
+  test_main.cpp
+  test_camera_io.cpp
+  test_semantic_map_io.cpp
+  test_cloud_io.cpp
+  test_world.cpp
+  test_model_library.cpp)
+target_link_libraries(test_scene PRIVATE sortcell_scene pcl_io doctest::doctest)
+target_compile_definitions(test_scene PRIVATE
+  SORTCELL_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+sortcell_target_defaults(test_scene)
+add_test(NAME scene.unit COMMAND test_scene)
+set_tests_properties(scene.unit PROPERTIES LABELS unit)
