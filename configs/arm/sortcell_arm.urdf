@@ -170,7 +170,9 @@
   <joint name="tool_joint" type="fixed">
     <parent link="link_6"/>
     <child link="tool0"/>
-    <origin xyz="0 0 0.140" rpy="0 0 0"/>
+    <!-- Turned half a turn about z, so that a tool pointing down with yaw 0 (tool x along
+         the robot's x) has joint_6 = joint_1: yaw = joint_1 - joint_6. -->
+    <origin xyz="0 0 0.140" rpy="0 0 3.141592653589793"/>
   </joint>
   <link name="tool0"/>
 </robot>
