@@ -7,7 +7,8 @@ add_library(sortcell_canopen SHARED
   src/fault_injection.cpp
   src/protocol.cpp
   src/simulated_drive.cpp
-  src/transport.cpp)
+  src/transport.cpp
+  src/transport_registry.cpp)
 add_library(sortcell::canopen ALIAS sortcell_canopen)
 set_target_properties(sortcell_canopen PROPERTIES
   OUTPUT_NAME sortcell_canopen

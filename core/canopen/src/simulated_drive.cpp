@@ -464,6 +464,14 @@ void SimulatedNetwork::run_for(double max_seconds) {
   clock_.sleep_for(dt);
   std::vector<Frame> out;
   for (auto& d : drives_) d->tick(clock_.now(), dt, out);
+  for (auto it = scheduled_.begin(); it != scheduled_.end();) {
+    if (clock_.now() >= it->first) {
+      out.push_back(it->second);
+      it = scheduled_.erase(it);
+    } else {
+      ++it;
+    }
+  }
   send(out);
 }
 

@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "sortcell/canopen/cia402.hpp"
@@ -115,6 +116,8 @@ class SimulatedNetwork {
   void run_for(double max_seconds);
   // A frame towards the master as if a node sent it (malformed, unknown, error frames).
   void inject(const Frame& frame);
+  // The same, once the clock reaches `time`.
+  void inject_at(double time, const Frame& frame) { scheduled_.push_back({time, frame}); }
   // Every frame the master sent, in order.
   const std::vector<Frame>& from_master() const { return from_master_; }
 
@@ -127,6 +130,7 @@ class SimulatedNetwork {
   double step_;
   std::vector<std::unique_ptr<SimulatedDrive>> drives_;
   std::vector<Frame> from_master_;
+  std::vector<std::pair<double, Frame>> scheduled_;
 };
 
 // A master transport wired to a simulated network on the same clock.
