@@ -1,0 +1,86 @@
+// Scene generation: world specs become objects placed on the table, then a rendered
+// frame with its ground truth (truth.xml, camera.yaml), as `sortcell synth` and the
+// synthetic SceneSource produce them.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sortcell/render/catalogue.hpp"
+#include "sortcell/render/rasteriser.hpp"
+#include "sortcell/result.hpp"
+#include "sortcell/scene/world.hpp"
+#include "sortcell/services.hpp"
+#include "sortcell/types.hpp"
+
+namespace sortcell::render {
+
+// How objects without an explicit pose are laid out.
+struct PlacementOptions {
+  bool piles = false;          // false: upright and apart; true: touching, in small piles
+  double gap = 0.015;          // m between footprints when apart
+  double max_tilt_deg = 0.0;   // random tilt about a horizontal axis, up to this
+  double size_jitter = 0.0;    // scale varied uniformly by +- this fraction
+};
+
+// The default cell of DESIGN.md ("Default cell geometry"): table, slots, camera at
+// (1.25, 0, 0.75) looking at (0.55, 0, 0).
+CellGeometry default_cell();
+
+// World objects for a spec. Explicit poses are kept as written; the other objects get
+// a random yaw (and, with options, tilt, size and piles) on the table's work area,
+// resting on the table or on the objects below. Deterministic for a seed. Errors name
+// the spec file and line (unknown names, no room left on the table).
+Result<std::vector<WorldObject>> place_objects(const scene::WorldSpec& spec,
+                                               const CellGeometry& cell, std::uint64_t seed);
+Result<std::vector<WorldObject>> place_objects(const scene::WorldSpec& spec,
+                                               const CellGeometry& cell, std::uint64_t seed,
+                                               const ModelCatalogue& catalogue,
+                                               const PlacementOptions& options);
+
+// `count` fruit drawn (with replacement) from the catalogue's fruit models.
+scene::WorldSpec random_fruit_spec(int count, std::uint64_t seed, const ModelCatalogue& catalogue);
+// The datasets: A, B, C, D = 1, 3, 5, 7 fruit apart and upright; H = the hard set
+// (10-15 fruit with red and green apples, 2-4 distractors, piles, tilt <= 30 deg, size +-15 %).
+Result<scene::WorldSpec> dataset_spec(const std::string& set, std::uint64_t seed,
+                                      const ModelCatalogue& catalogue);
+PlacementOptions dataset_placement(const std::string& set);
+
+// What to draw for a world: the table, the containers in their slots, and every object
+// that is not held by the gripper. Labels: 0 table, 1000 + i containers, object ids.
+Result<std::vector<Instance>> world_instances(const std::vector<WorldObject>& objects,
+                                              const std::vector<WorldDestination>& destinations,
+                                              const CellGeometry& cell,
+                                              const ModelCatalogue& catalogue);
+
+// The ground truth of a world in semantic-map form: objects on the table (fruit with
+// their names; distractors as category="distractor" name="unknown"), then the containers
+// (category="container", with their location). Centres and extents are the models' own
+// bounding boxes moved by the poses and scaled.
+SemanticMap truth_map(const std::vector<WorldObject>& objects,
+                      const std::vector<WorldDestination>& destinations,
+                      const ModelCatalogue& catalogue);
+
+struct SyntheticScene {
+  Camera camera;
+  Cloud::Ptr cloud;    // camera frame, organised
+  SemanticMap truth;   // robot frame
+  std::vector<WorldObject> objects;
+  std::vector<WorldDestination> destinations;
+};
+
+// Places a spec's objects and destinations in the cell and renders them.
+Result<SyntheticScene> synthesise(const scene::WorldSpec& spec, const CellGeometry& cell,
+                                  std::uint64_t seed, const ModelCatalogue& catalogue,
+                                  const PlacementOptions& placement, RenderOptions render_options);
+
+// DIR/scene.pcd (binary organised XYZRGBA), DIR/truth.xml, DIR/camera.yaml.
+Status write_scene(const std::filesystem::path& dir, const SyntheticScene& scene);
+
+// The colour image of an organised cloud (black where there is no return).
+Image colour_image(const Cloud& cloud);
+
+}  // namespace sortcell::render

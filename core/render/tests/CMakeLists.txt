@@ -1,0 +1,5 @@
+add_executable(render_test test_render.cpp)
+target_link_libraries(render_test PRIVATE sortcell_render sortcell_scene doctest::doctest)
+sortcell_target_defaults(render_test)
+add_test(NAME render_test COMMAND render_test)
+set_tests_properties(render_test PROPERTIES LABELS "unit")
