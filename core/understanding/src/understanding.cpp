@@ -377,7 +377,9 @@ Analysis Understanding::analyse(std::string_view text, std::string lang, Viewpoi
   }
   if (cmd.intent == Intent::Unknown) {
     const bool placing = verb != nullptr;
-    if (placing || (other_verbs.empty() && (object || destination))) {
+    // Without a verb, an unknown word alone is not evidence of a command ("what is the weather").
+    const bool guessed = object && !object->head && !destination;
+    if (placing || (other_verbs.empty() && !guessed && (object || destination))) {
       cmd.intent = Intent::Sort;
     } else if (!other_verbs.empty()) {
       a.notes.push_back("'" + other_verbs.front()->surface + "' is not an action of this cell");

@@ -7,7 +7,7 @@
 
 namespace sortcell::understanding::test {
 
-inline const Understanding& understanding() {
+inline const Understanding& nlu() {
   static const Understanding u = [] {
     auto loaded = Understanding::load(SORTCELL_TEST_LEXICON_DIR);
     REQUIRE_MESSAGE(loaded.ok(), (loaded.ok() ? "" : loaded.message()));

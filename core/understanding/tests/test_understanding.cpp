@@ -1,0 +1,239 @@
+// Syntax pre-processing, the syntax tree and semantic analysis, English and Chinese.
+#include <nlohmann/json.hpp>
+
+#include "helpers.hpp"
+
+using namespace sortcell;
+using namespace sortcell::understanding;
+using sortcell::understanding::test::nlu;
+
+namespace {
+
+Command parse(const std::string& text, const std::string& lang = "auto") {
+  return nlu().understand(text, lang);
+}
+
+nlohmann::json parse_json(const std::string& text) {
+  return nlohmann::json::parse(command_to_json(parse(text)));
+}
+
+}  // namespace
+
+TEST_CASE("the paper's commands in English") {
+  auto c = parse("Sort fruit.");
+  CHECK(c.intent == Intent::Sort);
+  CHECK(c.object.name == std::string("fruit"));
+  CHECK_FALSE(c.object.quantity.has_value());
+  CHECK_FALSE(c.destination.location.has_value());
+  CHECK_FALSE(c.complete);
+  c = parse("Place all red apples in the left basket.");
+  CHECK(c.intent == Intent::Sort);
+  CHECK(c.object.name == std::string("apple"));
+  CHECK(c.object.colour == std::string("red"));
+  CHECK(c.object.quantity == kQuantityAll);
+  CHECK(c.destination.name == std::string("basket"));
+  CHECK(c.destination.location == std::string("left"));
+  CHECK(c.complete);
+  CHECK(c.language == "en");
+}
+
+TEST_CASE("the paper's commands in Chinese") {
+  auto c = parse("分拣水果。");
+  CHECK(c.intent == Intent::Sort);
+  CHECK(c.object.name == std::string("fruit"));
+  CHECK_FALSE(c.complete);
+  CHECK(c.language == "zh");
+  c = parse("把所有红苹果放到左边的篮子里。");
+  CHECK(c.object.name == std::string("apple"));
+  CHECK(c.object.colour == std::string("red"));
+  CHECK(c.object.quantity == kQuantityAll);
+  CHECK(c.destination.name == std::string("basket"));
+  CHECK(c.destination.location == std::string("left"));
+  CHECK(c.complete);
+}
+
+TEST_CASE("both word orders, in both languages") {
+  for (const char* text : {"in the left basket put the red apples", "the red apples go in the left basket",
+                           "red apples into the basket on the left", "左边的篮子里放红苹果",
+                           "将红苹果放进左边的筐里", "红苹果都放到左边的篮子里"}) {
+    INFO(text);
+    const auto c = parse(text);
+    CHECK(c.intent == Intent::Sort);
+    CHECK(c.object.name == std::string("apple"));
+    CHECK(c.object.colour == std::string("red"));
+    CHECK(c.destination.location == std::string("left"));
+    CHECK(c.complete);
+  }
+}
+
+TEST_CASE("syntax pre-processing drops irrelevant modifiers") {
+  auto a = nlu().analyse("Could you please carefully put the apple in the box now");
+  CHECK(a.dropped == std::vector<std::string>{"could you please", "carefully", "now"});
+  CHECK(a.command.object.name == std::string("apple"));
+  a = nlu().analyse("请帮我小心地把苹果放到盒子里");
+  CHECK(a.dropped == std::vector<std::string>{"请", "帮我", "小心地"});
+  CHECK(a.command.destination.name == std::string("box"));
+}
+
+TEST_CASE("the syntax tree: verb root, noun phrases below, adjectives and localities under them") {
+  const SyntaxTree tree = nlu().tree("Place all red apples in the left basket.");
+  CHECK(tree.kind == "command");
+  CHECK(tree.word == "place");
+  REQUIRE(tree.children.size() == 2);
+  const auto& object = tree.children[0];
+  CHECK(object.kind == "np");
+  CHECK(object.role == "object");
+  CHECK(object.value == "apple");
+  REQUIRE(object.children.size() == 2);
+  CHECK(object.children[0].kind == "quantity");
+  CHECK(object.children[1].kind == "colour");
+  const auto& destination = tree.children[1];
+  CHECK(destination.role == "destination");
+  CHECK(destination.value == "basket");
+  bool locality = false;
+  for (const auto& c : destination.children) locality |= c.kind == "locality" && c.value == "left";
+  CHECK(locality);
+  const SyntaxTree zh = nlu().tree("把红苹果放到左边的篮子里");
+  CHECK(zh.word == "放");
+  REQUIRE(zh.children.size() == 2);
+  CHECK(zh.children[0].role == "object");
+  CHECK(zh.children[1].role == "destination");
+}
+
+TEST_CASE("quantities") {
+  CHECK(parse("put all apples left").object.quantity == kQuantityAll);
+  CHECK(parse("put every apple left").object.quantity == kQuantityAll);
+  CHECK(parse("put each pear left").object.quantity == kQuantityAll);
+  CHECK(parse("put the apples left").object.quantity == kQuantityAll);
+  CHECK(parse("put apples left").object.quantity == kQuantityAll);
+  CHECK(parse("put an apple left").object.quantity == 1);
+  CHECK(parse("put the apple left").object.quantity == 1);
+  CHECK(parse("put one apple left").object.quantity == 1);
+  CHECK(parse("put 1 apple left").object.quantity == 1);
+  CHECK(parse("put three apples left").object.quantity == 3);
+  CHECK(parse("put 12 apples left").object.quantity == 12);
+  CHECK_FALSE(parse("put apple left").object.quantity.has_value());
+  CHECK(parse("把三个苹果放到左边").object.quantity == 3);
+  CHECK(parse("把两个苹果放到左边").object.quantity == 2);
+  CHECK(parse("把十二个苹果放到左边").object.quantity == 12);
+  CHECK(parse("把所有苹果放到左边").object.quantity == kQuantityAll);
+  CHECK(parse("把一个苹果放到左边").object.quantity == 1);
+  CHECK_FALSE(parse("把苹果放到左边").object.quantity.has_value());
+  auto j = parse_json("put three apples left");
+  CHECK(j["object"]["quantity"] == 3);
+  CHECK(parse_json("put the apple left")["object"]["quantity"] == "one");
+  CHECK(parse_json("put all apples left")["object"]["quantity"] == "all");
+  CHECK(parse_json("sort fruit")["object"]["quantity"].is_null());
+}
+
+TEST_CASE("orange is a colour before a noun, else the fruit") {
+  auto c = parse("put the orange apples in the orange basket on the right");
+  CHECK(c.object.name == std::string("apple"));
+  CHECK(c.object.colour == std::string("orange"));
+  CHECK(c.destination.name == std::string("basket"));
+  c = parse("put the oranges to the right");
+  CHECK(c.object.name == std::string("orange"));
+  CHECK_FALSE(c.object.colour.has_value());
+  CHECK(parse("把橙子放到右边").object.name == std::string("orange"));
+}
+
+TEST_CASE("destinations: by location only, by container, sizes") {
+  auto c = parse("put the big red apples on the left");
+  CHECK(c.object.size == std::string("big"));
+  CHECK_FALSE(c.destination.name.has_value());
+  CHECK(c.destination.location == std::string("left"));
+  CHECK(c.complete);
+  c = parse("put the apples in the basket");
+  CHECK(c.destination.name == std::string("basket"));
+  CHECK_FALSE(c.complete);  // a container without a usable location
+  c = parse("put the box in the basket at the back");
+  CHECK(c.object.name == std::string("box"));
+  CHECK(c.destination.name == std::string("basket"));
+  CHECK(c.destination.location == std::string("back"));
+  c = parse("move the small bananas from the table to the front");
+  CHECK(c.object.size == std::string("small"));
+  CHECK(c.destination.location == std::string("front"));
+  c = parse("把小香蕉放到前面");
+  CHECK(c.object.size == std::string("small"));
+  CHECK(c.destination.location == std::string("front"));
+}
+
+TEST_CASE("intents besides sorting") {
+  CHECK(parse("stop").intent == Intent::Stop);
+  CHECK(parse("Stop now, please!").intent == Intent::Stop);
+  CHECK(parse("停下来").intent == Intent::Stop);
+  CHECK(parse("what do you see?").intent == Intent::Status);
+  CHECK(parse("What's on the table").intent == Intent::Status);
+  CHECK(parse("你看到了什么").intent == Intent::Status);
+  CHECK(parse("list the rules").intent == Intent::ListRules);
+  CHECK(parse("what are the rules").intent == Intent::ListRules);
+  CHECK(parse("有哪些规则").intent == Intent::ListRules);
+  auto f = parse("forget all rules");
+  CHECK(f.intent == Intent::ForgetRules);
+  CHECK_FALSE(f.rule_index.has_value());
+  CHECK(parse("forget rule 2").rule_index == 2);
+  CHECK(parse("delete the second rule").rule_index == 2);
+  CHECK(parse("forget rule number three").rule_index == 3);
+  CHECK(parse("忘记第二条规则").rule_index == 2);
+  CHECK(parse("删除所有规则").intent == Intent::ForgetRules);
+  CHECK_FALSE(parse("删除所有规则").rule_index.has_value());
+  auto j = parse_json("forget rule 2");
+  CHECK(j["intent"] == "forget_rules");
+  CHECK(j["rule_index"] == 2);
+  CHECK(parse("rotate the red block to the right").intent == Intent::Unknown);
+  CHECK(parse("open the drawer").intent == Intent::Unknown);
+  CHECK(parse("what is the weather like").intent == Intent::Unknown);
+}
+
+TEST_CASE("the operator's viewpoint swaps left and right") {
+  auto c = nlu().understand("put the apples on the left", "en", Viewpoint::Operator);
+  CHECK(c.destination.location == std::string("right"));
+  c = nlu().understand("把苹果放到右边", "zh", Viewpoint::Operator);
+  CHECK(c.destination.location == std::string("left"));
+  c = nlu().understand("put the apples at the back", "en", Viewpoint::Operator);
+  CHECK(c.destination.location == std::string("back"));
+}
+
+TEST_CASE("the parse JSON follows DESIGN.md exactly") {
+  const auto j = parse_json("Place all red apples in the left basket.");
+  CHECK(j["intent"] == "sort");
+  CHECK(j["object"] == nlohmann::json({{"name", "apple"}, {"colour", "red"}, {"size", nullptr},
+                                       {"quantity", "all"}}));
+  CHECK(j["destination"] == nlohmann::json({{"name", "basket"}, {"location", "left"}}));
+  CHECK(j["complete"] == true);
+  const auto zh = parse_json("把苹果放进筐里");
+  CHECK(zh["object"]["name"] == "apple");
+  CHECK(zh["destination"]["name"] == "basket");
+  CHECK(zh["complete"] == false);
+  const auto with_tree = nlohmann::json::parse(
+      analysis_to_json(nlu().analyse("put the apple left"), true));
+  CHECK(with_tree["tree"]["kind"] == "command");
+  CHECK(with_tree.contains("dropped"));
+}
+
+TEST_CASE("bad input never crashes: empty, very long, binary, mixed, unknown") {
+  CHECK(parse("").intent == Intent::Unknown);
+  CHECK(parse("   \n\t ").intent == Intent::Unknown);
+  std::string long_text;
+  while (long_text.size() < 10000) long_text += "put the red apples in the left basket and ";
+  long_text.resize(10000);
+  CHECK(parse(long_text).intent == Intent::Sort);
+  CHECK(parse(std::string(10000, 'a')).intent == Intent::Unknown);
+  std::string binary;
+  for (int i = 0; i < 4096; ++i) binary += static_cast<char>((i * 131 + 7) % 256);
+  const auto b = parse(binary);
+  CHECK_NOTHROW(command_to_json(b));
+  CHECK_NOTHROW(analysis_to_json(nlu().analyse(binary), true));
+  auto mixed = parse("把 red apples 放到 left 的篮子里");
+  CHECK(mixed.language == "zh");
+  CHECK(mixed.object.name == std::string("apple"));
+  CHECK(mixed.object.colour == std::string("red"));
+  CHECK(mixed.destination.location == std::string("left"));
+  CHECK(parse("blorp zibble quux").intent == Intent::Unknown);
+  const auto unknown_noun = nlu().analyse("put the kiwano in the left basket");
+  CHECK(unknown_noun.command.object.name == std::string("kiwano"));
+  CHECK(unknown_noun.unknown == std::vector<std::string>{"kiwano"});
+  CHECK(parse("放放放放放放的的的里里里").intent == Intent::Sort);  // incomplete, harmless
+  CHECK_FALSE(parse("放放放放放放的的的里里里").complete);
+  CHECK(parse("Put the apples", "zh").intent == Intent::Sort);  // latin words read with en
+}
