@@ -1,0 +1,265 @@
+#include "sortcell/perception/preprocess.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include <Eigen/Eigenvalues>
+
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+
+namespace sortcell::perception {
+namespace {
+
+bool finite(const pcl::PointXYZRGBA& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+
+Eigen::Vector3d pos(const pcl::PointXYZRGBA& p) { return {p.x, p.y, p.z}; }
+
+pcl::IndicesPtr share(const Indices& indices) { return std::make_shared<Indices>(indices); }
+
+// A non-owning pointer for PCL's filters, which want shared pointers: no copy of
+// a 640x480 frame per call. Valid while `cloud` is.
+Cloud::ConstPtr borrow(const Cloud& cloud) { return {&cloud, [](const Cloud*) {}}; }
+
+// Least-squares plane through the points (smallest eigenvector of the covariance).
+Eigen::Vector4d fit_least_squares(const Cloud& cloud, const Indices& indices,
+                                  const Eigen::Vector3d& axis) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int i : indices) mean += pos(cloud[i]);
+  mean /= static_cast<double>(indices.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int i : indices) {
+    const Eigen::Vector3d d = pos(cloud[i]) - mean;
+    cov += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov);
+  Eigen::Vector3d n = solver.eigenvectors().col(0);
+  if (n.dot(axis) < 0) n = -n;
+  return {n.x(), n.y(), n.z(), -n.dot(mean)};
+}
+
+}  // namespace
+
+WorkArea work_area(const CellGeometry& cell, double below, double above) {
+  WorkArea area;
+  area.min = cell.table_min;
+  area.max = cell.table_max;
+  area.min.z() = std::min(cell.table_min.z(), cell.table_max.z()) - below;
+  area.max.z() = std::max(cell.table_min.z(), cell.table_max.z()) + above;
+  return area;
+}
+
+Cloud::Ptr to_robot_frame(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_camera) {
+  auto out = std::make_shared<Cloud>(camera_cloud);
+  const Eigen::Isometry3f T = T_robot_camera.cast<float>();
+  for (auto& p : out->points) {
+    if (!finite(p)) continue;
+    p.getVector3fMap() = T * p.getVector3fMap();
+  }
+  out->sensor_origin_ = Eigen::Vector4f::Zero();
+  out->sensor_orientation_ = Eigen::Quaternionf::Identity();
+  return out;
+}
+
+Indices finite_points(const Cloud& cloud) {
+  Indices out;
+  out.reserve(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (finite(cloud[i])) out.push_back(static_cast<int>(i));
+  return out;
+}
+
+Indices crop(const Cloud& cloud, const WorkArea& area) {
+  const Eigen::Vector3f lo = area.min.cast<float>(), hi = area.max.cast<float>();
+  Indices out;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto& p = cloud[i];
+    if (!finite(p)) continue;
+    if (p.x >= lo.x() && p.x <= hi.x() && p.y >= lo.y() && p.y <= hi.y() && p.z >= lo.z() &&
+        p.z <= hi.z())
+      out.push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
+Result<Plane> fit_plane(const Cloud& cloud, const Indices& indices, const PlaneOptions& options) {
+  if (indices.size() < 3) return make_error("too few points to fit a table plane");
+  std::mt19937 rng(options.seed);
+  // Hypotheses are scored on at most 4000 points; the winner is refined on all.
+  Indices sample = indices;
+  if (sample.size() > 4000) {
+    std::shuffle(sample.begin(), sample.end(), rng);
+    sample.resize(4000);
+  }
+  const Eigen::Vector3d axis = options.axis.normalized();
+  const double cos_tilt = std::cos(options.max_tilt_deg * M_PI / 180.0);
+  std::uniform_int_distribution<std::size_t> pick(0, sample.size() - 1);
+  Eigen::Vector4d best(0, 0, 1, 0);
+  std::size_t best_count = 0;
+  for (int it = 0; it < options.max_iterations; ++it) {
+    const Eigen::Vector3d a = pos(cloud[sample[pick(rng)]]);
+    const Eigen::Vector3d b = pos(cloud[sample[pick(rng)]]);
+    const Eigen::Vector3d c = pos(cloud[sample[pick(rng)]]);
+    Eigen::Vector3d n = (b - a).cross(c - a);
+    if (n.norm() < 1e-9) continue;
+    n.normalize();
+    if (n.dot(axis) < 0) n = -n;
+    if (options.max_tilt_deg > 0 && n.dot(axis) < cos_tilt) continue;
+    const double d = -n.dot(a);
+    std::size_t count = 0;
+    for (int i : sample)
+      if (std::abs(n.dot(pos(cloud[i])) + d) <= options.distance) ++count;
+    if (count > best_count) {
+      best_count = count;
+      best << n, d;
+    }
+  }
+  if (best_count < 3) return make_error("no table plane found");
+  Plane plane;
+  plane.coefficients = best;
+  // Two rounds of least-squares refinement on the inliers of all points.
+  for (int round = 0; round < 2; ++round) {
+    plane.inliers.clear();
+    for (int i : indices)
+      if (std::abs(plane.signed_distance(pos(cloud[i]))) <= options.distance)
+        plane.inliers.push_back(i);
+    if (plane.inliers.size() < 3) break;
+    plane.coefficients = fit_least_squares(cloud, plane.inliers, axis);
+  }
+  const double fraction = static_cast<double>(plane.inliers.size()) / indices.size();
+  if (fraction < options.min_inlier_fraction)
+    return make_error("no table plane found (best plane holds " +
+                      std::to_string(static_cast<int>(100 * fraction)) + " % of the points)");
+  return plane;
+}
+
+Indices above_plane(const Cloud& cloud, const Indices& indices, const Plane& plane,
+                    double min_height, double max_height) {
+  Indices out;
+  for (int i : indices) {
+    const double h = plane.signed_distance(pos(cloud[i]));
+    if (h > min_height && h <= max_height) out.push_back(i);
+  }
+  return out;
+}
+
+Cloud::Ptr voxel_grid(const Cloud& cloud, const Indices& indices, double leaf) {
+  pcl::VoxelGrid<pcl::PointXYZRGBA> grid;
+  grid.setInputCloud(borrow(cloud));
+  grid.setIndices(share(indices));
+  const float l = static_cast<float>(leaf);
+  grid.setLeafSize(l, l, l);
+  grid.setDownsampleAllData(true);
+  auto out = std::make_shared<Cloud>();
+  grid.filter(*out);
+  return out;
+}
+
+Indices remove_outliers(const Cloud& cloud, const Indices& indices, int mean_k,
+                        double stddev_mul) {
+  if (static_cast<int>(indices.size()) <= mean_k) return indices;
+  pcl::StatisticalOutlierRemoval<pcl::PointXYZRGBA> sor;
+  sor.setInputCloud(borrow(cloud));
+  sor.setIndices(share(indices));
+  sor.setMeanK(mean_k);
+  sor.setStddevMulThresh(stddev_mul);
+  Indices out;
+  sor.filter(out);
+  return out;
+}
+
+Clusters organised_clusters(const Cloud& organised, const Indices& indices,
+                            const ClusterOptions& options) {
+  const int w = static_cast<int>(organised.width), h = static_cast<int>(organised.height);
+  const int n = w * h;
+  // Union-find over the selected pixels.
+  std::vector<int> parent(n, -1);
+  for (int i : indices) parent[i] = i;
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  const float tol2 = static_cast<float>(options.tolerance * options.tolerance);
+  const int r = std::max(1, options.pixel_radius);
+  for (int i : indices) {
+    const int u = i % w, v = i / w;
+    const auto& p = organised[i];
+    // Forward half of the neighbourhood only: each pair is visited once.
+    for (int dv = 0; dv <= r; ++dv) {
+      if (v + dv >= h) break;
+      for (int du = -r; du <= r; ++du) {
+        if (dv == 0 && du <= 0) continue;
+        const int uu = u + du;
+        if (uu < 0 || uu >= w) continue;
+        const int j = (v + dv) * w + uu;
+        if (parent[j] < 0) continue;
+        if ((organised[j].getVector3fMap() - p.getVector3fMap()).squaredNorm() > tol2) continue;
+        const int a = find(i), b = find(j);
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      }
+    }
+  }
+  std::vector<int> label(n, -1);
+  Clusters clusters;
+  for (int i : indices) {
+    const int root = find(i);
+    if (label[root] < 0) {
+      label[root] = static_cast<int>(clusters.size());
+      clusters.emplace_back();
+    }
+    clusters[label[root]].push_back(i);
+  }
+  std::erase_if(clusters, [&](const Indices& c) {
+    return static_cast<int>(c.size()) < options.min_size ||
+           static_cast<int>(c.size()) > options.max_size;
+  });
+  std::stable_sort(clusters.begin(), clusters.end(),
+                   [](const Indices& a, const Indices& b) { return a.size() > b.size(); });
+  return clusters;
+}
+
+Clusters euclidean_clusters(const Cloud& cloud, const Indices& indices,
+                            const ClusterOptions& options) {
+  if (indices.empty()) return {};
+  auto input = borrow(cloud);
+  auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZRGBA>>();
+  tree->setInputCloud(input, share(indices));
+  pcl::EuclideanClusterExtraction<pcl::PointXYZRGBA> ece;
+  ece.setClusterTolerance(options.tolerance);
+  ece.setMinClusterSize(options.min_size);
+  ece.setMaxClusterSize(options.max_size);
+  ece.setSearchMethod(tree);
+  ece.setInputCloud(input);
+  ece.setIndices(share(indices));
+  std::vector<pcl::PointIndices> found;
+  ece.extract(found);
+  Clusters clusters;
+  for (auto& c : found) clusters.push_back(std::move(c.indices));
+  std::stable_sort(clusters.begin(), clusters.end(),
+                   [](const Indices& a, const Indices& b) { return a.size() > b.size(); });
+  return clusters;
+}
+
+Clusters cluster(const Cloud& cloud, const Indices& indices, const ClusterOptions& options) {
+  if (cloud.height > 1 && cloud.width * cloud.height == cloud.size())
+    return organised_clusters(cloud, indices, options);
+  return euclidean_clusters(cloud, indices, options);
+}
+
+Cloud::Ptr extract(const Cloud& cloud, const Indices& indices) {
+  auto out = std::make_shared<Cloud>();
+  out->reserve(indices.size());
+  for (int i : indices) out->push_back(cloud[i]);
+  out->width = static_cast<std::uint32_t>(out->size());
+  out->height = 1;
+  out->is_dense = false;
+  return out;
+}
+
+}  // namespace sortcell::perception

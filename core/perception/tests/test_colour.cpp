@@ -1,0 +1,75 @@
+#include <doctest/doctest.h>
+
+#include "sortcell/perception/colour.hpp"
+
+using namespace sortcell::perception;
+
+namespace {
+sortcell::Cloud patch(std::uint8_t r, std::uint8_t g, std::uint8_t b, int n = 50) {
+  sortcell::Cloud c;
+  for (int i = 0; i < n; ++i) {
+    pcl::PointXYZRGBA p;
+    // Shading: the same surface colour at brightness 50 % .. 100 %.
+    const float k = 0.5f + 0.5f * i / (n - 1);
+    p.r = static_cast<std::uint8_t>(r * k), p.g = static_cast<std::uint8_t>(g * k),
+    p.b = static_cast<std::uint8_t>(b * k);
+    c.push_back(p);
+  }
+  return c;
+}
+Indices all(const sortcell::Cloud& c) {
+  Indices i(c.size());
+  for (std::size_t k = 0; k < c.size(); ++k) i[k] = static_cast<int>(k);
+  return i;
+}
+}  // namespace
+
+TEST_CASE("colour words of shaded patches") {
+  struct Case {
+    std::uint8_t r, g, b;
+    const char* word;
+  };
+  for (const Case& c : {Case{200, 30, 30, "red"}, Case{90, 190, 40, "green"},
+                        Case{240, 220, 40, "yellow"}, Case{250, 140, 20, "orange"},
+                        Case{110, 40, 140, "purple"}, Case{245, 245, 245, "white"}}) {
+    const auto cloud = patch(c.r, c.g, c.b);
+    const ColourEstimate e = measure_colour(cloud, all(cloud));
+    CAPTURE(c.word);
+    CHECK(e.word == c.word);
+    CHECK(e.confidence > 0.5);
+  }
+}
+
+TEST_CASE("single colour words") {
+  CHECK(colour_word(to_hsv(10, 10, 10)) == "black");
+  CHECK(colour_word(to_hsv(120, 120, 120)) == "grey");
+  CHECK(colour_word(to_hsv(100, 60, 20)) == "brown");
+  CHECK(colour_word(to_hsv(250, 170, 180)) == "pink");
+  CHECK(colour_word(to_hsv(30, 60, 220)) == "blue");
+}
+
+TEST_CASE("HSV and CIELAB conversions") {
+  const Hsv red = to_hsv(255, 0, 0);
+  CHECK(red.h == doctest::Approx(0));
+  CHECK(red.s == doctest::Approx(1));
+  CHECK(to_hsv(0, 0, 255).h == doctest::Approx(240));
+  const Lab white = to_lab(255, 255, 255);
+  CHECK(white.l == doctest::Approx(100).epsilon(0.01));
+  CHECK(std::abs(white.a) < 0.5);
+  CHECK(to_lab(255, 0, 0).a > 60);
+}
+
+TEST_CASE("histograms: same colour close, different colours far, shading ignored") {
+  const auto red = patch(200, 30, 30), red2 = patch(180, 40, 25), green = patch(90, 190, 40);
+  const auto hr = colour_histogram(red, all(red)), hr2 = colour_histogram(red2, all(red2)),
+             hg = colour_histogram(green, all(green));
+  float sum = 0;
+  for (float v : hr) sum += v;
+  CHECK(sum == doctest::Approx(1.0));
+  CHECK(histogram_distance(hr, hr2) < 0.1);
+  CHECK(histogram_distance(hr, hg) > 0.8);
+  CHECK(histogram_distance(hr, hr) == doctest::Approx(0.0).epsilon(1e-6));
+  const sortcell::Cloud empty;
+  const ColourEstimate none = measure_colour(empty, {});
+  CHECK(none.word.empty());
+}

@@ -1,0 +1,85 @@
+#include <doctest/doctest.h>
+
+#include <random>
+
+#include "scene_fixture.hpp"
+#include "sortcell/perception/preprocess.hpp"
+
+using namespace sortcell::perception;
+
+namespace {
+const Eigen::Isometry3d kCamera = fixture::looking_down({0.55, 0.0, 0.9});
+std::vector<fixture::Sphere> two_fruit() {
+  return {{{0.50, 0.10, 0.04}, 0.04, 200, 20, 20}, {{0.62, -0.12, 0.035}, 0.035, 30, 180, 30}};
+}
+}  // namespace
+
+TEST_CASE("table plane, height filter and organised clusters find two spheres") {
+  auto frame = fixture::render(two_fruit(), kCamera);
+  auto cloud = to_robot_frame(*frame, kCamera);
+  REQUIRE(cloud->height == frame->height);
+  const Indices in_area = crop(*cloud, WorkArea{});
+  REQUIRE(in_area.size() > 1000);
+  auto plane = fit_plane(*cloud, in_area, PlaneOptions{});
+  REQUIRE(plane.ok());
+  CHECK(plane->coefficients[2] == doctest::Approx(1.0).epsilon(1e-3));
+  CHECK(std::abs(plane->coefficients[3]) < 1e-3);
+  const Indices objects = above_plane(*cloud, in_area, *plane, 0.005, 0.3);
+  const Clusters clusters = organised_clusters(*cloud, objects, ClusterOptions{});
+  REQUIRE(clusters.size() == 2);
+  CHECK(clusters[0].size() >= clusters[1].size());
+  const Clusters euclid = euclidean_clusters(*cloud, objects, ClusterOptions{});
+  CHECK(euclid.size() == 2);
+  CHECK(cluster(*cloud, objects, ClusterOptions{}).size() == 2);
+}
+
+TEST_CASE("overlapping spheres are one organised cluster") {
+  std::vector<fixture::Sphere> touching{{{0.50, 0.0, 0.04}, 0.04, 200, 0, 0},
+                                        {{0.57, 0.0, 0.04}, 0.04, 200, 0, 0}};
+  auto cloud = to_robot_frame(*fixture::render(touching, kCamera), kCamera);
+  auto plane = fit_plane(*cloud, finite_points(*cloud), PlaneOptions{});
+  REQUIRE(plane.ok());
+  const Indices objects = above_plane(*cloud, finite_points(*cloud), *plane, 0.005, 0.3);
+  ClusterOptions options;
+  options.tolerance = 0.02;  // the test camera's pixels are 7 mm apart on the steep seam
+  CHECK(organised_clusters(*cloud, objects, options).size() == 1);
+}
+
+TEST_CASE("no plane in a box of scattered points; empty input is an error, not a crash") {
+  auto cloud = std::make_shared<sortcell::Cloud>();
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> u(0.f, 0.3f);
+  for (int i = 0; i < 2000; ++i) {
+    pcl::PointXYZRGBA p;
+    p.x = u(rng), p.y = u(rng), p.z = u(rng);
+    cloud->push_back(p);
+  }
+  PlaneOptions options;
+  options.min_inlier_fraction = 0.3;
+  CHECK_FALSE(fit_plane(*cloud, finite_points(*cloud), options).ok());
+  CHECK_FALSE(fit_plane(*cloud, {}, options).ok());
+  CHECK(organised_clusters(*cloud, {}, ClusterOptions{}).empty());
+  CHECK(euclidean_clusters(*cloud, {}, ClusterOptions{}).empty());
+}
+
+TEST_CASE("voxel grid and outlier removal reduce the points") {
+  auto cloud = to_robot_frame(*fixture::render(two_fruit(), kCamera), kCamera);
+  const Indices all = finite_points(*cloud);
+  auto down = voxel_grid(*cloud, all, 0.02);
+  CHECK(down->size() < all.size() / 4);
+  CHECK(down->size() > 100);
+  auto noisy = extract(*cloud, all);
+  pcl::PointXYZRGBA far;
+  far.x = 5, far.y = 5, far.z = 5;
+  noisy->push_back(far);
+  const Indices kept = remove_outliers(*noisy, finite_points(*noisy), 8, 1.0);
+  CHECK(std::find(kept.begin(), kept.end(), static_cast<int>(noisy->size() - 1)) == kept.end());
+}
+
+TEST_CASE("work area of a cell spans its table") {
+  sortcell::CellGeometry cell;
+  const WorkArea area = work_area(cell, 0.01, 0.2);
+  CHECK(area.min.x() == doctest::Approx(0.25));
+  CHECK(area.max.z() == doctest::Approx(0.2));
+  CHECK(area.min.z() == doctest::Approx(-0.01));
+}
