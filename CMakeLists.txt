@@ -13,6 +13,7 @@ endif()
 
 option(SORTCELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SORTCELL_BUILD_TESTS "Build the tests" ON)
+set(SORTCELL_SKIP_PLUGINS "" CACHE STRING "Plugin folders under plugins/ not to build (;-list)")
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
@@ -37,7 +38,10 @@ file(GLOB plugin_lists CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/plugins/*/
 list(SORT plugin_lists)
 foreach(list_file IN LISTS plugin_lists)
   get_filename_component(dir "${list_file}" DIRECTORY)
-  add_subdirectory("${dir}")
+  get_filename_component(plugin "${dir}" NAME)
+  if(NOT plugin IN_LIST SORTCELL_SKIP_PLUGINS)
+    add_subdirectory("${dir}")
+  endif()
 endforeach()
 
 if(SORTCELL_BUILD_TESTS)

@@ -1,21 +1,26 @@
-# sortcell_add_plugin(<name> SOURCES ... [LIBRARIES ...])
+include(GNUInstallDirs)
+
+# sortcell_add_plugin(<name> SOURCES ... [LIBRARIES ...] [OUTPUT_DIRECTORY dir] [NO_INSTALL])
 #   Builds the plugin library lib/sortcell/plugins/libsortcell_<name>.so (the
 #   loader finds a plugin named <name> there) against sortcell::interfaces.
 function(sortcell_add_plugin name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  cmake_parse_arguments(ARG "NO_INSTALL" "OUTPUT_DIRECTORY" "SOURCES;LIBRARIES" ${ARGN})
+  if(NOT ARG_OUTPUT_DIRECTORY)
+    set(ARG_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/sortcell/plugins")
+  endif()
   set(target sortcell_plugin_${name})
   add_library(${target} MODULE ${ARG_SOURCES})
   set_target_properties(${target} PROPERTIES
     OUTPUT_NAME sortcell_${name}
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON
-    LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/sortcell/plugins"
+    LIBRARY_OUTPUT_DIRECTORY "${ARG_OUTPUT_DIRECTORY}"
     INSTALL_RPATH "$ORIGIN/../..")
   target_link_libraries(${target} PRIVATE sortcell::interfaces ${ARG_LIBRARIES})
   if(TARGET sortcell_warnings)
     target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:sortcell_warnings>)
   endif()
-  if(COMMAND sortcell_install_plugin)
+  if(COMMAND sortcell_install_plugin AND NOT ARG_NO_INSTALL)
     sortcell_install_plugin(${target})
   endif()
 endfunction()

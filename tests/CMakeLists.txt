@@ -1,1 +1,31 @@
-# tests
+# Kernel tests: loader, config, fault points, the contract suite run on the fakes.
+add_subdirectory(fakes)
+
+set(SORTCELL_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
+
+add_executable(test_kernel
+  kernel/main.cpp
+  kernel/test_loader.cpp
+  kernel/test_config.cpp
+  kernel/test_faults.cpp
+  kernel/test_fake_contracts.cpp)
+target_link_libraries(test_kernel PRIVATE sortcell_kernel sortcell::conformance doctest::doctest)
+target_compile_definitions(test_kernel PRIVATE
+  SORTCELL_FAKE_PLUGIN_DIR="${SORTCELL_FAKE_PLUGIN_DIR}"
+  SORTCELL_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+add_dependencies(test_kernel
+  sortcell_plugin_fake_scene_source sortcell_plugin_fake_recogniser sortcell_plugin_fake_speech
+  sortcell_plugin_fake_rule_matcher sortcell_plugin_fake_language sortcell_plugin_fake_joint_bus
+  sortcell_plugin_broken_abi sortcell_plugin_broken_magic sortcell_plugin_broken_size
+  sortcell_plugin_broken_nosymbol)
+sortcell_target_defaults(test_kernel)
+add_test(NAME kernel COMMAND test_kernel)
+set_tests_properties(kernel PROPERTIES LABELS "unit")
+
+# Every shipped config must pass `sortcell config check` (no config ever rots).
+file(GLOB shipped_configs CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/configs/*.yaml")
+foreach(cfg IN LISTS shipped_configs)
+  get_filename_component(cfg_name "${cfg}" NAME_WE)
+  add_test(NAME config_check.${cfg_name} COMMAND sortcell config check "${cfg}")
+  set_tests_properties(config_check.${cfg_name} PROPERTIES LABELS "config")
+endforeach()

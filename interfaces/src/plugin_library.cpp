@@ -30,6 +30,9 @@ Result<std::shared_ptr<PluginLibrary>> PluginLibrary::open(const std::filesystem
     return make_error(where + ": cannot load plugin library: " +
                       (why ? std::string(why) : ec.message()));
   }
+  // Never unmapped: data a plugin returned (a cloud's shared_ptr control block,
+  // a vtable) may outlive every handle, and dlclose would pull its code away.
+  ::dlopen(handle->library.location().c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
   if (!handle->library.has(kDescriptorSymbol))
     return make_error(where + ": not a sortcell plugin (no '" + kDescriptorSymbol +
                       "' symbol; write SORTCELL_PLUGIN(...) in one source file)");

@@ -54,11 +54,10 @@ std::string trust_problem(const fs::path& file) {
   // The real file, so a symlink cannot smuggle in a file from elsewhere.
   const fs::path real = fs::weakly_canonical(file, ec);
   if (world_writable(real)) return real.string() + " is world-writable (anyone could replace it)";
-  for (fs::path dir = real.parent_path(); !dir.empty(); dir = dir.parent_path()) {
-    if (world_writable(dir))
-      return "folder " + dir.string() + " is world-writable (anyone could put a plugin there)";
-    if (dir == dir.root_path()) break;
-  }
+  // The folder that holds the real file: anyone could drop a plugin into a world-writable one.
+  if (world_writable(real.parent_path()))
+    return "its folder " + real.parent_path().string() +
+           " is world-writable (anyone could put a plugin there)";
   return {};
 }
 
