@@ -51,6 +51,8 @@ class SimulatedDrive {
   // Reads an object as the SDO server would (nullopt if it does not exist).
   std::optional<std::uint32_t> read(std::uint16_t index, std::uint8_t sub) const;
   void set_position(double counts) { actual_ = demand_ = counts; }
+  // A drive that lacks an object answers SDOs on it with an abort.
+  void remove(std::uint16_t index, std::uint8_t sub) { od_.erase(key(index, sub)); }
 
  private:
   struct Entry {
