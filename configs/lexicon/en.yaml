@@ -80,8 +80,10 @@ locations:
 # Nouns that carry nothing but a location ("the left side").
 locality_nouns: [side, corner, end, part, edge, area, spot, half, hand side, slot]
 
-# Where objects lie: never a destination ("the apples on the table").
-surfaces: [table, board, desk, tabletop, table top, conveyor, belt, workspace, floor, ground]
+# Where objects lie, and fixed parts of the cell: never sorted, never a destination
+# ("the apples on the table", "the door").
+surfaces: [table, board, desk, tabletop, table top, conveyor, belt, workspace, floor, ground,
+           door, handle, lid, switch, button, lamp, light, lightbulb, light bulb, led, wall, shelf]
 
 quantities:
   all: [all, every, each, both, all of, each of, every single, whole]
@@ -132,10 +134,10 @@ verbs:
   place: [put, place, move, sort, set, lay, drop, bring, take, carry, transfer, pack, store,
           throw, toss, deliver, load, deposit, stash, relocate, shift, push, slide, go,
           pick, pick up, grab, grasp, fetch, get, collect, gather, separate, classify,
-          organise, organize, arrange, clean up, clear away, stow, fill, send, return]
+          organise, organize, arrange, clean up, clear away, stow, fill, send, return, stack]
   # Actions the cell does not perform: a command made only of these is unknown.
   other: [open, close, shut, rotate, turn, spin, lift, raise, press, switch, toggle, wipe,
-          pour, cut, eat, wash, stack, unstack, pull, flip, shake, hold, point, touch,
+          pour, cut, eat, wash, unstack, pull, flip, shake, hold, point, touch,
           sing, dance, play, make, solve, align]
   forget: [forget, delete, remove, clear, erase, reset, cancel, discard, drop all, wipe out]
   list: [list, show, tell, read, repeat, say, recite, which, what]

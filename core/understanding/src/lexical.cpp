@@ -19,12 +19,13 @@ bool pluralisable(WordClass c) {
          c == WordClass::LocalityNoun || c == WordClass::Surface || c == WordClass::RuleNoun;
 }
 
-// Words worth correcting: content words, not function words ("a" is one edit from "an").
+// Words worth correcting: nouns and adjectives, not function words ("a" is one edit
+// from "an") nor verbs (an unknown noun such as "slider" must not become "slide").
 bool correctable(WordClass c) {
   switch (c) {
     case WordClass::Object: case WordClass::Category: case WordClass::Container:
     case WordClass::Colour: case WordClass::Size: case WordClass::Location:
-    case WordClass::PlaceVerb: case WordClass::ForgetVerb: case WordClass::RuleNoun:
+    case WordClass::RuleNoun:
     case WordClass::Number: case WordClass::Ordinal: case WordClass::LocalityNoun:
     case WordClass::Surface:
       return true;

@@ -229,6 +229,7 @@ Analysis Understanding::analyse(std::string_view text, std::string lang, Viewpoi
   const Token* pending = nullptr;
   const Token* verb = nullptr;
   std::vector<const Token*> other_verbs;
+  const Token* last_verb = nullptr;  // the action a chain of verbs ends in
   auto close = [&] {
     if (!cur.empty()) phrases.push_back(cur);
     cur = Phrase{};
@@ -252,6 +253,13 @@ Analysis Understanding::analyse(std::string_view text, std::string lang, Viewpoi
         close();
       }
       continue;
+    }
+    // "black and blue sneakers": a conjunction between modifiers keeps the phrase open.
+    if (t.word_class == WordClass::Conjunction && !cur.head && !cur.unknown_head &&
+        !cur.modifiers.empty()) {
+      const Token* next = next_known(k);
+      if (next && !next->boundary && (is_modifier(next->word_class) || is_head(next->word_class)))
+        continue;
     }
     if (t.boundary || t.word_class == WordClass::Conjunction) {
       close();
@@ -282,10 +290,13 @@ Analysis Understanding::analyse(std::string_view text, std::string lang, Viewpoi
         } else if (!verb) {
           verb = &t;
         }
+        last_verb = &t;
         break;
       default:
         if (is_modifier(t.word_class)) {
-          if (cur.head || cur.unknown_head) close();
+          // "push left the blue block": a determiner after a location starts a new phrase.
+          const bool determiner = t.word_class == WordClass::Quantity || t.word_class == WordClass::Number;
+          if (cur.head || cur.unknown_head || (determiner && cur.has(WordClass::Location))) close();
           start();
           cur.modifiers.push_back(&t);
         } else if (is_head(t.word_class)) {
@@ -320,6 +331,16 @@ Analysis Understanding::analyse(std::string_view text, std::string lang, Viewpoi
     } else {
       p.role = "other";  // pronouns, dangling quantities ("都")
     }
+  }
+  // "to the right side of the green cube": the object after "of" is the location's reference.
+  for (std::size_t k = 1; k < phrases.size(); ++k) {
+    Phrase& p = phrases[k];
+    const Phrase& before = phrases[k - 1];
+    const auto hc = p.head_class();
+    const bool of = p.marker && p.marker->surface == "of";
+    if (of && before.role == "destination" && before.head_class() != WordClass::Container &&
+        (hc == WordClass::Object || hc == WordClass::Category))
+      p.role = "reference";
   }
   auto find_role = [&](const char* role) -> Phrase* {
     for (Phrase& p : phrases)
@@ -370,19 +391,24 @@ Analysis Understanding::analyse(std::string_view text, std::string lang, Viewpoi
     for (const Phrase& p : phrases)
       if (!cmd.destination.location && p.role == "destination")
         cmd.destination.location = p.first(WordClass::Location);
+    if (const Phrase* reference = find_role("reference"); reference && !cmd.destination.name) {
+      cmd.destination.name = reference->head ? reference->head->value : unknown_lemma(*reference->unknown_head);
+      a.notes.push_back("the destination is given relative to '" + *cmd.destination.name + "'");
+    }
     if (destination->has(WordClass::Colour))
       a.notes.push_back("the colour of the destination is not used");
     if (cmd.destination.location)
       cmd.destination.location = swap_side(*cmd.destination.location, viewpoint);
   }
   if (cmd.intent == Intent::Unknown) {
-    const bool placing = verb != nullptr;
+    // "grasp the block and rotate it left": the last action decides.
+    const bool placing = verb != nullptr && last_verb->word_class != WordClass::OtherVerb;
     // Without a verb, an unknown word alone is not evidence of a command ("what is the weather").
     const bool guessed = object && !object->head && !destination;
     if (placing || (other_verbs.empty() && !guessed && (object || destination))) {
       cmd.intent = Intent::Sort;
     } else if (!other_verbs.empty()) {
-      a.notes.push_back("'" + other_verbs.front()->surface + "' is not an action of this cell");
+      a.notes.push_back("'" + other_verbs.back()->surface + "' is not an action of this cell");
     }
   }
   if (cmd.intent != Intent::Sort) {
