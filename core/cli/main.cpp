@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
 
   add_plugins_command(app);
   add_config_command(app);
+  add_parse_command(app);
+  add_eval_commands_command(app);
 
   try {
     app.parse(argc, argv);
