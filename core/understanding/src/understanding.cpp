@@ -245,8 +245,9 @@ Analysis Understanding::analyse(std::string_view text, std::string lang, Viewpoi
     if (!t.known) {
       // An unknown word where a noun belongs ("the red kiwano in ...") is kept as a noun.
       const Token* next = next_known(k);
+      // A location after it is not its modifier ("slide the star right of the cube").
       const bool noun_place = !cur.head && !cur.unknown_head && !cur.modifiers.empty() &&
-                              (!next || next->boundary ||
+                              (!next || next->boundary || next->word_class == WordClass::Location ||
                                !(is_head(next->word_class) || is_modifier(next->word_class)));
       if (cmd.language == "en" && noun_place && alphabetic(t.surface)) {
         cur.unknown_head = &t;
@@ -377,6 +378,9 @@ Analysis Understanding::analyse(std::string_view text, std::string lang, Viewpoi
     if (object->head && object->head->word_class == WordClass::Pronoun && !object->head->plural)
       cmd.object.name.reset();
   }
+  const auto objects = std::count_if(phrases.begin(), phrases.end(),
+                                     [](const Phrase& p) { return p.role == "object"; });
+  if (objects > 1) a.notes.push_back("several objects were named; a rule takes the first one");
   // A quantity standing alone ("红苹果都放到...") counts for the object.
   for (const Phrase& p : phrases) {
     if (p.role != "other" || p.head || !object || cmd.object.quantity) continue;
