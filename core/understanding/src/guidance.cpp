@@ -264,7 +264,11 @@ std::string ambiguous_destination(const GuidanceInput& in) {
   for (const auto& l : locations)
     options.push_back(zh(lx) ? lx.word_for(WordClass::Location, l) + "的"
                              : "the one " + location_phrase_en(l));
-  if (zh(lx)) return "您指的是哪个" + name_word(name, lx) + "：" + join_list(options, "zh") + "？";
+  if (zh(lx)) {
+    std::string list;
+    for (std::size_t i = 0; i < options.size(); ++i) list += (i == 0 ? "" : "还是") + options[i];
+    return "您指的是哪个" + name_word(name, lx) + "：" + list + "？";
+  }
   std::string list;
   for (std::size_t i = 0; i < options.size(); ++i)
     list += (i == 0 ? "" : (i + 1 == options.size() ? " or " : ", ")) + options[i];

@@ -119,7 +119,7 @@ TEST_CASE("every guidance state, in Chinese") {
   CHECK(say(GuidanceState::DestinationNotInCell, "zh", scene, {}, red, {std::string("box"), std::string("back")}) ==
         "后面没有盒子。这里有左边和右边的两个篮子，应该放到哪里？");
   CHECK(say(GuidanceState::AmbiguousDestination, "zh", scene, {}, red, {std::string("basket"), std::nullopt}) ==
-        "您指的是哪个篮子：左边的和右边的？");
+        "您指的是哪个篮子：左边的还是右边的？");
   CHECK(say(GuidanceState::Accepted, "zh", scene, {1, 2, 3}, red, {}, scene.objects[5]) ==
         "好的，我会把三个红苹果放到左边的篮子里。");
   CHECK(say(GuidanceState::Uncovered, "zh", scene, {4, 5}) == "这里还有两个绿苹果，应该放到哪个篮子里？");
