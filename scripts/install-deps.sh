@@ -11,6 +11,7 @@ PACKAGES=(
   liborocos-kdl-dev liburdfdom-dev liburdfdom-headers-dev
   libpocketsphinx-dev libsphinxbase-dev pocketsphinx-en-us
   libespeak-ng-dev espeak-ng can-utils
+  libpulse-dev flite
 )
 
 missing=()

@@ -1,0 +1,3 @@
+sortcell_add_contract_test(test_text_contract PLUGIN sortcell_plugin_text
+  SOURCES test_text_contract.cpp LIBRARIES doctest::doctest)
+sortcell_target_defaults(test_text_contract)
