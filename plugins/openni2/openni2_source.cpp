@@ -82,15 +82,25 @@ class OpenNI2Source final : public sortcell::SceneSource {
           };
       grabber_->registerCallback(on_cloud);
       grabber_->start();
+    } catch (const pcl::PCLException& e) {
+      // what() is "function in file @ line : message"; the user needs the message.
+      grabber_.reset();
+      const std::string what = e.what();
+      const auto colon = what.rfind(" : ");
+      return no_device(device, colon == std::string::npos ? what : what.substr(colon + 3));
     } catch (const std::exception& e) {
       grabber_.reset();
-      return make_error(fmt::format(
-          "openni2: cannot open the RGB-D sensor{} ({}). Connect a Kinect/Xtion-type device "
-          "supported by OpenNI2, or use the `pcd` or `synthetic` scene source",
-          device.empty() ? "" : " '" + device + "'", e.what()));
+      return no_device(device, e.what());
     }
     log().info("streaming from {}", grabber_->getName());
     return {};
+  }
+
+  static sortcell::Error no_device(const std::string& device, const std::string& why) {
+    return make_error(fmt::format(
+          "openni2: cannot open the RGB-D sensor{} ({}). Connect a Kinect/Xtion-type device "
+          "supported by OpenNI2, or use the `pcd` or `synthetic` scene source",
+          device.empty() ? "" : " '" + device + "'", why));
   }
 
   void on_shutdown() noexcept override {

@@ -2,7 +2,9 @@
 #include "sortcell/scene/model_builder.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
+#include <optional>
 
 #include <fmt/format.h>
 #include <pcl/common/centroid.h>
@@ -61,7 +63,9 @@ Cloud::Ptr remove_outliers(const Cloud::ConstPtr& in, int k, double stddev) {
 }
 
 // Removes the dominant plane (the table) and everything on its far side from the camera.
-Cloud::Ptr remove_table(const Cloud::ConstPtr& in, double distance, const Eigen::Vector3f& camera) {
+// `plane` receives it (normal towards the camera), or stays empty when there is none.
+Cloud::Ptr remove_table(const Cloud::ConstPtr& in, double distance, const Eigen::Vector3f& camera,
+                        std::optional<Eigen::Vector4f>& table) {
   pcl::SACSegmentation<Point> seg;
   seg.setOptimizeCoefficients(true);
   seg.setModelType(pcl::SACMODEL_PLANE);
@@ -80,6 +84,7 @@ Cloud::Ptr remove_table(const Cloud::ConstPtr& in, double distance, const Eigen:
                         coefficients.values[3]);
   plane /= plane.head<3>().norm();
   if (plane.head<3>().dot(camera) + plane[3] < 0) plane = -plane;  // normal towards the camera
+  table = plane;
   auto out = std::make_shared<Cloud>();
   for (const auto& p : *in) {
     if (plane.head<3>().dot(p.getVector3fMap()) + plane[3] > static_cast<float>(distance)) {
@@ -94,6 +99,7 @@ Cloud::Ptr remove_table(const Cloud::ConstPtr& in, double distance, const Eigen:
 // The Euclidean cluster whose centroid lies nearest to `hint`.
 Cloud::Ptr object_cluster(const Cloud::ConstPtr& in, double tolerance, int min_points,
                           const Eigen::Vector3f& hint) {
+  if (in->empty()) return std::make_shared<Cloud>();
   auto tree = std::make_shared<pcl::search::KdTree<Point>>();
   tree->setInputCloud(in);
   std::vector<pcl::PointIndices> clusters;
@@ -118,6 +124,49 @@ Cloud::Ptr object_cluster(const Cloud::ConstPtr& in, double tolerance, int min_p
   auto out = std::make_shared<Cloud>();
   if (best) pcl::copyPointCloud(*in, *best, *out);
   return out;
+}
+
+// Mean squared distance from each source point to its nearest target point, over the
+// pairs closer than `max_distance`; infinity when there are none.
+double mean_squared_distance(const Cloud& source, const pcl::search::KdTree<Point>& tree,
+                             double max_distance) {
+  std::vector<int> index(1);
+  std::vector<float> distance(1);
+  double sum = 0;
+  std::size_t n = 0;
+  for (const auto& p : source) {
+    if (tree.nearestKSearch(p, 1, index, distance) == 1 && distance[0] < max_distance * max_distance) {
+      sum += distance[0];
+      ++n;
+    }
+  }
+  return n ? sum / static_cast<double>(n) : std::numeric_limits<double>::infinity();
+}
+
+// Refines a view against the merged model by ICP. Round fruit let ICP slide along the
+// surface without a better fit, so a correction is kept only when it clearly improves the
+// fit (the view poses are trusted otherwise) and stays small.
+void refine(const Cloud::Ptr& object, const Cloud::Ptr& merged, double max_distance,
+            ViewReport& report) {
+  pcl::search::KdTree<Point> tree;
+  tree.setInputCloud(merged);
+  const double before = mean_squared_distance(*object, tree, max_distance);
+  pcl::IterativeClosestPoint<Point, Point> icp;
+  icp.setInputSource(object);
+  icp.setInputTarget(merged);
+  icp.setMaxCorrespondenceDistance(max_distance);
+  icp.setMaximumIterations(50);
+  icp.setTransformationEpsilon(1e-10);
+  Cloud aligned;
+  icp.align(aligned);
+  if (!icp.hasConverged()) return;
+  const Eigen::Matrix4f t = icp.getFinalTransformation();
+  const double after = mean_squared_distance(aligned, tree, max_distance);
+  report.icp_fitness = after;
+  if (after < 0.5 * before && t.block<3, 1>(0, 3).norm() < 2 * max_distance) {
+    *object = aligned;
+    report.icp_shift = t.block<3, 1>(0, 3).cast<double>();
+  }
 }
 
 Result<Eigen::Isometry3d> parse_pose(const std::string& file, const YAML::Node& node) {
@@ -163,7 +212,7 @@ Result<ModelBuildConfig> read_model_build_config(const std::filesystem::path& pa
                                 "size_classes", "views", "voxel", "outlier_neighbours",
                                 "outlier_stddev", "plane_distance", "cluster_tolerance",
                                 "min_cluster_points", "object_hint", "icp", "icp_max_distance",
-                                "extra"};
+                                "bottom_on_table", "extra"};
   for (const auto& kv : root) {
     const auto key = kv.first.Scalar();
     if (std::none_of(std::begin(kKeys), std::end(kKeys), [&](const char* k) { return key == k; })) {
@@ -233,10 +282,11 @@ Result<ModelBuildConfig> read_model_build_config(const std::filesystem::path& pa
     }
     *target = static_cast<int>(*v);
   }
-  if (root["icp"]) {
-    auto b = detail::get_bool(file, root["icp"], "icp");
+  for (auto [key, target] : {std::pair{"icp", &c.icp}, std::pair{"bottom_on_table", &c.bottom_on_table}}) {
+    if (!root[key]) continue;
+    auto b = detail::get_bool(file, root[key], key);
     if (!b) return b.error();
-    c.icp = *b;
+    *target = *b;
   }
   if (root["object_hint"]) {
     auto v = detail::get_numbers(file, root["object_hint"], "object_hint");
@@ -269,6 +319,7 @@ Result<ObjectModel> build_model(const ModelBuildConfig& config, ModelBuildReport
   rep = {};
   const Eigen::Vector3f hint = config.object_hint.cast<float>();
   auto merged = std::make_shared<Cloud>();
+  std::vector<double> table_heights;  // of the table under the object, common frame
   for (const auto& view : config.views) {
     ViewReport vr;
     vr.cloud = view.cloud;
@@ -280,7 +331,12 @@ Result<ObjectModel> build_model(const ModelBuildConfig& config, ModelBuildReport
     pcl::transformPointCloud(*points, *points, pose);
     auto cleaned = remove_outliers(voxelise(points, config.voxel / 2), config.outlier_neighbours,
                                    config.outlier_stddev);
-    auto above = remove_table(cleaned, config.plane_distance, pose.translation());
+    std::optional<Eigen::Vector4f> table;
+    auto above = remove_table(cleaned, config.plane_distance, pose.translation(), table);
+    if (table && std::abs((*table)[2]) > 0.95f) {  // a horizontal table of the common frame
+      const auto& t = *table;
+      table_heights.push_back(-(t[3] + t[0] * hint.x() + t[1] * hint.y()) / t[2]);
+    }
     auto object = object_cluster(above, config.cluster_tolerance, config.min_cluster_points, hint);
     vr.object_points = object->size();
     if (object->empty()) {
@@ -290,29 +346,27 @@ Result<ObjectModel> build_model(const ModelBuildConfig& config, ModelBuildReport
                                        " points above the table in this view"}
                             .format());
     }
-    if (config.icp && !merged->empty()) {
-      pcl::IterativeClosestPoint<Point, Point> icp;
-      icp.setInputSource(object);
-      icp.setInputTarget(merged);
-      icp.setMaxCorrespondenceDistance(config.icp_max_distance);
-      icp.setMaximumIterations(50);
-      icp.setTransformationEpsilon(1e-10);
-      Cloud aligned;
-      icp.align(aligned);
-      const Eigen::Matrix4f t = icp.getFinalTransformation();
-      // The view poses are good to start with: a large correction means ICP slid away.
-      if (icp.hasConverged() && t.block<3, 1>(0, 3).norm() < 2 * config.icp_max_distance) {
-        *object = aligned;
-        vr.icp_fitness = icp.getFitnessScore(config.icp_max_distance);
-        vr.icp_shift = t.block<3, 1>(0, 3).cast<double>();
-      }
-    }
+    if (config.icp && !merged->empty()) refine(object, merged, config.icp_max_distance, vr);
     *merged += *object;
     rep.views.push_back(vr);
   }
   // Points seen from one view only, floating off the surface, go before measuring.
   merged = remove_outliers(merged, config.outlier_neighbours, config.outlier_stddev);
-  const auto [extents, centre] = bounding_box(*merged);
+  auto [extents, centre] = bounding_box(*merged);
+  // The object stands on the table: its bottom, cut off with the table's inliers and out of
+  // sight of cameras above the table, is the table plane — when that lies below the lowest
+  // point seen by less than half the height seen (else the object is not on that table).
+  if (config.bottom_on_table && !table_heights.empty()) {
+    std::nth_element(table_heights.begin(), table_heights.begin() + table_heights.size() / 2,
+                     table_heights.end());
+    const double table_z = table_heights[table_heights.size() / 2];
+    const double low = centre.z() - extents.z() / 2, high = centre.z() + extents.z() / 2;
+    if (table_z < low) {
+      extents.z() = high - table_z;
+      centre.z() = (high + table_z) / 2;
+      rep.table_height = table_z;
+    }
+  }
   const Eigen::Vector3f shift(-static_cast<float>(centre.x()), -static_cast<float>(centre.y()), 0);
   pcl::transformPointCloud(*merged, *merged, Eigen::Affine3f(Eigen::Translation3f(shift)));
 

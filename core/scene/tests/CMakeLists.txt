@@ -4,7 +4,8 @@ add_executable(test_scene
   test_semantic_map_io.cpp
   test_cloud_io.cpp
   test_world.cpp
-  test_model_library.cpp)
+  test_model_library.cpp
+  test_model_builder.cpp)
 target_link_libraries(test_scene PRIVATE sortcell_scene pcl_io doctest::doctest)
 target_compile_definitions(test_scene PRIVATE
   SORTCELL_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -160,7 +160,7 @@ TEST_CASE("clouds: the real PCL milk scene and OSD scenes load with the right co
     for (const auto& p : reference) expected += std::isfinite(p.z);
     CHECK(expected > 150000);
     CHECK(scene::count_finite(**c) == expected);
-    MESSAGE(name << ": " << expected << " finite points");
+    MESSAGE(std::string(name) << ": " << expected << " finite points");
   }
 }
 

@@ -20,8 +20,11 @@
 //   cluster_tolerance: 0.01   # m, Euclidean clustering
 //   min_cluster_points: 50
 //   object_hint: [0, 0, 0]    # common frame: the cluster nearest to it is the object
-//   icp: true                 # refine each view against the merged model
+//   icp: true                 # refine each view against the merged model (kept only when
+//                             # it halves the mean squared distance: round fruit let ICP slide)
 //   icp_max_distance: 0.005   # m
+//   bottom_on_table: true     # the box reaches down to the table plane: the underside is
+//                             # cut off with the table and unseen from above
 //
 // The common frame should have z up with the table at z = 0 (a turntable or
 // checkerboard frame). The model frame is the common frame shifted so that
@@ -29,6 +32,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,6 +60,7 @@ struct ModelBuildConfig {
   Eigen::Vector3d object_hint = Eigen::Vector3d::Zero();
   bool icp = true;
   double icp_max_distance = 0.005;
+  bool bottom_on_table = true;  // the box's bottom is the table plane the object stands on
   std::filesystem::path file;
 };
 
@@ -63,13 +68,15 @@ struct ViewReport {
   std::filesystem::path cloud;
   std::size_t input_points = 0;     // finite points read
   std::size_t object_points = 0;    // in the object's cluster
-  double icp_fitness = -1.0;        // mean squared distance after ICP, -1 = not run
-  Eigen::Vector3d icp_shift = Eigen::Vector3d::Zero();  // translation ICP applied
+  double icp_fitness = -1.0;        // mean squared distance after ICP (m^2), -1 = not run
+  Eigen::Vector3d icp_shift = Eigen::Vector3d::Zero();  // translation ICP applied (zero when
+                                                        // its correction was not kept)
 };
 
 struct ModelBuildReport {
   std::vector<ViewReport> views;
   std::size_t model_points = 0;
+  std::optional<double> table_height;  // when the box's bottom was set to the table plane
 };
 
 Result<ModelBuildConfig> read_model_build_config(const std::filesystem::path& path);
