@@ -1,0 +1,37 @@
+// The features of one model: its voxelled cloud, normals, keypoints, descriptors
+// and the search structures built on them. Computed once, cached on disk.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <flann/flann.hpp>
+#include <pcl/kdtree/kdtree_flann.h>
+
+#include "features.hpp"
+
+namespace sortcell::localfeatures {
+
+struct ModelFeatures {
+  Cloud::Ptr cloud;                  // voxelled, model frame
+  detail::Normals::Ptr normals;      // outward
+  pcl::Indices keypoints;            // into cloud, aligned with the descriptor rows
+  detail::Descriptors descriptors;
+  bool coloured = false;             // the model carries colour (not all black)
+
+  // Built after computing or loading.
+  std::unique_ptr<flann::Index<flann::L2<float>>> index;
+  pcl::KdTreeFLANN<pcl::PointXYZRGBA> tree;
+};
+
+namespace detail {
+
+// A key that changes whenever the model's points or a feature option change.
+std::string cache_key(const Model& model, const Options& options);
+std::optional<ModelFeatures> read_cache(const std::filesystem::path& file);
+Status write_cache(const std::filesystem::path& file, const ModelFeatures& features);
+
+}  // namespace detail
+}  // namespace sortcell::localfeatures

@@ -1,0 +1,482 @@
+#include "sortcell/localfeatures/pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include <Eigen/Geometry>
+#include <pcl/common/centroid.h>
+#include <spdlog/spdlog.h>
+
+#include "model_features.hpp"
+#include "sortcell/perception/preprocess.hpp"
+
+namespace sortcell::localfeatures {
+
+const char* to_string(DescriptorKind kind) {
+  return kind == DescriptorKind::ColorShot ? "cshot" : "fpfh";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Adds the time of a scope to one stage of the output.
+class StageTimer {
+ public:
+  StageTimer(double& total) : total_(total), start_(Clock::now()) {}
+  ~StageTimer() { total_ += ms_since(start_); }
+  StageTimer(const StageTimer&) = delete;
+  StageTimer& operator=(const StageTimer&) = delete;
+
+ private:
+  double& total_;
+  Clock::time_point start_;
+};
+
+Eigen::Vector3d rgb_of(const pcl::PointXYZRGBA& p) {
+  return Eigen::Vector3d(p.r, p.g, p.b) / 255.0;
+}
+
+// Colour carries information only when it varies: files without colour load
+// black, and some store one constant value for every point.
+bool has_colour(const Cloud& cloud) {
+  if (cloud.empty()) return false;
+  const std::uint32_t first = cloud[0].rgba & 0xffffffu;
+  return std::any_of(cloud.begin(), cloud.end(),
+                     [&](const auto& p) { return (p.rgba & 0xffffffu) != first; });
+}
+
+void build_search(ModelFeatures& f, std::uint32_t seed) {
+  f.tree.setInputCloud(f.cloud);
+  if (f.descriptors.rows() == 0) return;
+  flann::Matrix<float> data(f.descriptors.values.data(), f.descriptors.rows(),
+                            static_cast<std::size_t>(f.descriptors.dimension));
+  flann::seed_random(seed);  // randomised k-d trees: the same trees for the same seed
+  f.index = std::make_unique<flann::Index<flann::L2<float>>>(data, flann::KDTreeIndexParams(4));
+  f.index->buildIndex();
+}
+
+ModelFeatures compute_model(const Model& model, const Options& options) {
+  ModelFeatures f;
+  const auto all = perception::finite_points(*model.cloud);
+  f.cloud = perception::voxel_grid(*model.cloud, all, options.voxel);
+  Eigen::Vector4f centroid;
+  pcl::compute3DCentroid(*f.cloud, centroid);
+  f.normals = detail::estimate_normals(*f.cloud, options.normal_radius, centroid.head<3>(), true,
+                                       options.threads);
+  pcl::Indices region(f.cloud->size());
+  std::iota(region.begin(), region.end(), 0);
+  f.keypoints = detail::detect_keypoints(*f.cloud, *f.normals, {region}, options);
+  f.descriptors = detail::describe(*f.cloud, *f.normals, f.keypoints, options);
+  f.coloured = has_colour(*f.cloud);
+  return f;
+}
+
+// Umeyama's closed form; 3 x N columns.
+Eigen::Matrix4d fit(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& to, bool scaling) {
+  return Eigen::umeyama(from, to, scaling);
+}
+
+struct Correspondence {
+  int scene = 0;  // index into the scene cloud
+  int model = 0;  // index into the model cloud
+};
+
+struct Hypothesis {
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();  // model -> scene
+  int inliers = 0;
+};
+
+// Correspondence RANSAC with pre-rejection of samples whose edge lengths disagree.
+Hypothesis ransac(const std::vector<Correspondence>& corrs, const Cloud& scene,
+                  const Cloud& model, const Options& o, std::uint32_t seed) {
+  Hypothesis best;
+  const int n = static_cast<int>(corrs.size());
+  if (n < 3) return best;
+  std::vector<Eigen::Vector3d> src(n), dst(n);
+  for (int i = 0; i < n; ++i) {
+    src[i] = model[corrs[i].model].getVector3fMap().cast<double>();
+    dst[i] = scene[corrs[i].scene].getVector3fMap().cast<double>();
+  }
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> pick(0, n - 1);
+  const double min_edge = 2.0 * o.voxel;
+  const double inlier2 = o.ransac_inlier_distance * o.ransac_inlier_distance;
+  auto similar = [&](int a, int b) {
+    const double ds = (src[a] - src[b]).norm(), dd = (dst[a] - dst[b]).norm();
+    return std::min(ds, dd) >= min_edge && std::min(ds, dd) >= o.edge_similarity * std::max(ds, dd);
+  };
+  Eigen::Matrix3d a, b;
+  for (int it = 0; it < o.ransac_iterations; ++it) {
+    const int i = pick(rng), j = pick(rng), k = pick(rng);
+    if (i == j || j == k || i == k) continue;
+    if (!similar(i, j) || !similar(j, k) || !similar(i, k)) continue;
+    a << src[i], src[j], src[k];
+    b << dst[i], dst[j], dst[k];
+    const Eigen::Matrix4d T = fit(a, b, false);
+    const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+    const Eigen::Vector3d t = T.topRightCorner<3, 1>();
+    int inliers = 0;
+    for (int c = 0; c < n; ++c) inliers += (R * src[c] + t - dst[c]).squaredNorm() < inlier2;
+    if (inliers > best.inliers) best = {T, inliers};
+    if (inliers == n) break;
+  }
+  if (best.inliers < 3) return best;
+  // Least squares on the inliers of the best sample.
+  const Eigen::Matrix3d R = best.T.topLeftCorner<3, 3>();
+  const Eigen::Vector3d t = best.T.topRightCorner<3, 1>();
+  std::vector<int> in;
+  for (int c = 0; c < n; ++c)
+    if ((R * src[c] + t - dst[c]).squaredNorm() < inlier2) in.push_back(c);
+  Eigen::Matrix3Xd from(3, in.size()), to(3, in.size());
+  for (std::size_t c = 0; c < in.size(); ++c) from.col(c) = src[in[c]], to.col(c) = dst[in[c]];
+  best.T = fit(from, to, false);
+  return best;
+}
+
+// ICP of the region's points onto the model (every visible scene point has a
+// partner on a whole model, not the other way round). Returns model -> scene.
+Eigen::Matrix4d refine(const Cloud& scene, const pcl::Indices& region, const ModelFeatures& model,
+                       const Eigen::Matrix4d& model_to_scene, const Options& o) {
+  Eigen::Matrix4d T = model_to_scene.inverse();  // scene -> model
+  const double max2 = o.icp_max_distance * o.icp_max_distance;
+  pcl::Indices nn(1);
+  std::vector<float> d2(1);
+  for (int it = 0; it < o.icp_iterations; ++it) {
+    std::vector<Eigen::Vector3d> from, to;
+    for (int i : region) {
+      const Eigen::Vector3d p = (T * scene[i].getVector3fMap().cast<double>().homogeneous()).head<3>();
+      pcl::PointXYZRGBA q;
+      q.getVector3fMap() = p.cast<float>();
+      if (model.tree.nearestKSearch(q, 1, nn, d2) < 1 || d2[0] > max2) continue;
+      from.push_back(p);
+      to.push_back((*model.cloud)[nn[0]].getVector3fMap().cast<double>());
+    }
+    if (from.size() < 3) break;
+    Eigen::Matrix3Xd a(3, from.size()), b(3, from.size());
+    for (std::size_t c = 0; c < from.size(); ++c) a.col(c) = from[c], b.col(c) = to[c];
+    Eigen::Matrix4d delta = fit(a, b, o.estimate_scale);
+    T = delta * T;
+    if (o.estimate_scale) {  // keep the measured size within its bounds
+      const double s = std::cbrt(T.topLeftCorner<3, 3>().determinant());
+      const double clamped = std::clamp(s, 1.0 / o.max_scale, 1.0 / o.min_scale);
+      if (clamped != s) T.topLeftCorner<3, 3>() *= clamped / s;
+    }
+    const double move = delta.topRightCorner<3, 1>().norm() +
+                        (delta.topLeftCorner<3, 3>() - Eigen::Matrix3d::Identity()).norm();
+    if (move < 1e-6) break;
+  }
+  return T.inverse();
+}
+
+struct Verdict {
+  double support = 0, visible = 0, colour = 1, fitness = 0, rmse = 0, overlap = 0;
+  pcl::Indices supporting;  // region points explained by the model
+};
+
+Verdict verify(const Cloud& scene, const pcl::KdTreeFLANN<pcl::PointXYZRGBA>& scene_tree,
+               const pcl::Indices& region, const std::vector<bool>& claimed,
+               const ModelFeatures& model, const Eigen::Matrix4d& model_to_scene,
+               const Eigen::Vector3d& viewpoint, const Options& o) {
+  Verdict v;
+  const double max2 = o.verify_distance * o.verify_distance;
+  const Eigen::Matrix4d scene_to_model = model_to_scene.inverse();
+  const double scale = std::cbrt(model_to_scene.topLeftCorner<3, 3>().determinant());
+  pcl::Indices nn(1);
+  std::vector<float> d2(1);
+  double colour_sum = 0, err_sum = 0;
+  int claimed_support = 0;
+  for (int i : region) {
+    pcl::PointXYZRGBA q;
+    q.getVector3fMap() =
+        (scene_to_model * scene[i].getVector3fMap().cast<double>().homogeneous()).head<3>().cast<float>();
+    if (model.tree.nearestKSearch(q, 1, nn, d2) < 1) continue;
+    const double d2_scene = d2[0] * scale * scale;
+    if (d2_scene > max2) continue;
+    v.supporting.push_back(i);
+    err_sum += d2_scene;
+    colour_sum += (rgb_of(scene[i]) - rgb_of((*model.cloud)[nn[0]])).norm();
+    claimed_support += claimed[i];
+  }
+  if (region.empty() || v.supporting.empty()) return v;
+  const double n = static_cast<double>(v.supporting.size());
+  v.support = n / static_cast<double>(region.size());
+  v.rmse = std::sqrt(err_sum / n);
+  v.overlap = claimed_support / n;
+  if (model.coloured) v.colour = std::max(0.0, 1.0 - colour_sum / n / o.colour_tolerance);
+
+  // The model's points that face the camera should be seen.
+  const Eigen::Matrix3d R = model_to_scene.topLeftCorner<3, 3>() / scale;
+  int facing = 0, seen = 0;
+  for (std::size_t m = 0; m < model.cloud->size(); ++m) {
+    const auto& nm = (*model.normals)[m];
+    if (!std::isfinite(nm.normal_x)) continue;
+    const Eigen::Vector3d w =
+        (model_to_scene * (*model.cloud)[m].getVector3fMap().cast<double>().homogeneous()).head<3>();
+    const Eigen::Vector3d normal = R * nm.getNormalVector3fMap().cast<double>();
+    const Eigen::Vector3d to_eye = (viewpoint - w).normalized();
+    if (normal.dot(to_eye) < o.visible_min_cos) continue;
+    ++facing;
+    pcl::PointXYZRGBA q;
+    q.getVector3fMap() = w.cast<float>();
+    if (scene_tree.nearestKSearch(q, 1, nn, d2) >= 1 && d2[0] <= max2) ++seen;
+  }
+  v.visible = facing ? static_cast<double>(seen) / facing : 0.0;
+  const double geometry = std::sqrt(v.support * v.visible);
+  v.fitness = (1.0 - o.colour_weight) * geometry + o.colour_weight * v.colour;
+  return v;
+}
+
+}  // namespace
+
+Pipeline::~Pipeline() = default;
+
+std::size_t Pipeline::model_keypoints(std::size_t model) const {
+  return features_.at(model)->keypoints.size();
+}
+
+Result<std::unique_ptr<Pipeline>> Pipeline::create(const Options& options,
+                                                   std::vector<Model> models,
+                                                   const std::filesystem::path& cache_dir,
+                                                   std::shared_ptr<spdlog::logger> logger) {
+  std::unique_ptr<Pipeline> p(new Pipeline());
+  p->options_ = options;
+  p->log_ = logger ? std::move(logger) : spdlog::default_logger();
+  for (const auto& model : models) {
+    if (!model.cloud || perception::finite_points(*model.cloud).size() < 10)
+      return make_error("model '" + model.id + "' has fewer than 10 finite points");
+    std::optional<ModelFeatures> features;
+    std::filesystem::path file;
+    if (!cache_dir.empty()) {
+      file = cache_dir / "localfeatures" / (detail::cache_key(model, options) + ".bin");
+      features = detail::read_cache(file);
+    }
+    if (!features) {
+      const auto start = Clock::now();
+      features = compute_model(model, options);
+      p->log_->debug("model '{}': {} points, {} keypoints ({:.0f} ms)", model.id,
+                     features->cloud->size(), features->keypoints.size(), ms_since(start));
+      if (!file.empty()) {
+        if (auto written = detail::write_cache(file, *features); !written)
+          p->log_->warn("cannot cache the features of model '{}': {}", model.id,
+                        written.message());
+      }
+    }
+    if (features->keypoints.empty())
+      return make_error("model '" + model.id + "' yields no " + to_string(options.descriptor) +
+                        " descriptor (too few points for the descriptor radius?)");
+    build_search(*features, options.seed);
+    p->features_.push_back(std::make_unique<ModelFeatures>(std::move(*features)));
+  }
+  p->models_ = std::move(models);
+  return p;
+}
+
+Result<Output> Pipeline::run(const Cloud& robot_cloud, const Eigen::Vector3d& viewpoint,
+                             const CellGeometry& cell) const {
+  const Options& o = options_;
+  Output out;
+  double t_pre = 0, t_normals = 0, t_keypoints = 0, t_descriptors = 0, t_matching = 0,
+         t_hypotheses = 0, t_refine = 0, t_verify = 0;
+  auto report = [&] {
+    out.stage_ms = {{"preprocess", t_pre},       {"normals", t_normals},
+                    {"keypoints", t_keypoints},  {"descriptors", t_descriptors},
+                    {"matching", t_matching},    {"hypotheses", t_hypotheses},
+                    {"refinement", t_refine},    {"verification", t_verify}};
+  };
+
+  // --- pre-processing: crop, table plane, clusters, voxels, outliers
+  auto scene = std::make_shared<Cloud>();
+  std::vector<pcl::Indices> regions;
+  {
+    StageTimer timer(t_pre);
+    perception::Indices points =
+        o.crop_to_table
+            ? perception::crop(robot_cloud, perception::work_area(cell, o.crop_below, o.crop_above))
+            : perception::finite_points(robot_cloud);
+    if (o.remove_plane && points.size() >= 3) {
+      perception::PlaneOptions plane_options;
+      plane_options.distance = o.plane_distance;
+      plane_options.max_tilt_deg = o.plane_max_tilt_deg;
+      plane_options.seed = o.seed;
+      if (auto plane = perception::fit_plane(robot_cloud, points, plane_options)) {
+        if (plane->signed_distance(viewpoint) < 0) plane->coefficients = -plane->coefficients;
+        points = perception::above_plane(robot_cloud, points, *plane, o.min_height,
+                                         std::numeric_limits<double>::max());
+      } else {
+        log_->debug("no table plane: {}", plane.message());
+      }
+    }
+    log_->debug("{} points over the table", points.size());
+    perception::Clusters clusters;
+    if (o.cluster_tolerance > 0) {
+      perception::ClusterOptions cluster_options;
+      cluster_options.tolerance = o.cluster_tolerance;
+      cluster_options.min_size = o.cluster_min_points;
+      cluster_options.max_size = o.cluster_max_points;
+      clusters = perception::cluster(robot_cloud, points, cluster_options);
+    } else if (static_cast<int>(points.size()) >= o.cluster_min_points) {
+      clusters.push_back(std::move(points));
+    }
+    for (const auto& c : clusters) {
+      auto voxels = perception::voxel_grid(robot_cloud, c, o.voxel);
+      perception::Indices keep = perception::finite_points(*voxels);
+      if (o.outlier_k > 0 && static_cast<int>(keep.size()) > o.outlier_k)
+        keep = perception::remove_outliers(*voxels, keep, o.outlier_k, o.outlier_stddev);
+      if (keep.size() < 10) continue;
+      pcl::Indices region;
+      for (int i : keep) {
+        region.push_back(static_cast<int>(scene->size()));
+        scene->push_back((*voxels)[i]);
+      }
+      regions.push_back(std::move(region));
+    }
+  }
+  if (scene->empty()) {
+    report();
+    return out;
+  }
+
+  // --- features of the scene
+  detail::Normals::Ptr normals;
+  {
+    StageTimer timer(t_normals);
+    normals = detail::estimate_normals(*scene, o.normal_radius, viewpoint.cast<float>(), false,
+                                       o.threads);
+  }
+  pcl::Indices keypoints;
+  {
+    StageTimer timer(t_keypoints);
+    keypoints = detail::detect_keypoints(*scene, *normals, regions, o);
+  }
+  detail::Descriptors descriptors;
+  {
+    StageTimer timer(t_descriptors);
+    descriptors = detail::describe(*scene, *normals, keypoints, o);
+  }
+  log_->debug("{} regions, {} points, {} keypoints with descriptors", regions.size(),
+               scene->size(), keypoints.size());
+  std::vector<int> region_of(scene->size(), -1);
+  for (std::size_t r = 0; r < regions.size(); ++r)
+    for (int i : regions[r]) region_of[i] = static_cast<int>(r);
+
+  // --- matching: correspondences per region and model
+  std::vector<std::vector<std::vector<Correspondence>>> corrs(
+      regions.size(), std::vector<std::vector<Correspondence>>(features_.size()));
+  if (descriptors.rows() > 0) {
+    StageTimer timer(t_matching);
+    flann::Matrix<float> query(descriptors.values.data(), descriptors.rows(),
+                               static_cast<std::size_t>(descriptors.dimension));
+    const int k = o.match_neighbours;
+    flann::SearchParams search(o.match_checks);
+    for (std::size_t m = 0; m < features_.size(); ++m) {
+      const ModelFeatures& model = *features_[m];
+      const int kk = std::min<int>(k, static_cast<int>(model.descriptors.rows()));
+      std::vector<int> idx(query.rows * kk);
+      std::vector<float> dist(query.rows * kk);
+      flann::Matrix<int> idx_m(idx.data(), query.rows, kk);
+      flann::Matrix<float> dist_m(dist.data(), query.rows, kk);
+      model.index->knnSearch(query, idx_m, dist_m, kk, search);
+      for (std::size_t q = 0; q < query.rows; ++q) {
+        for (int j = 0; j < kk; ++j) {
+          if (idx_m[q][j] < 0 || dist_m[q][j] > o.match_distance) continue;
+          const int r = region_of[keypoints[q]];
+          corrs[r][m].push_back({keypoints[q], model.keypoints[idx_m[q][j]]});
+        }
+      }
+    }
+  }
+
+  // --- hypotheses, refinement, verification, per region
+  pcl::KdTreeFLANN<pcl::PointXYZRGBA> scene_tree;
+  scene_tree.setInputCloud(scene);
+  std::vector<bool> claimed(scene->size(), false);
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    const pcl::Indices& region = regions[r];
+    bool found = false;
+    for (int instance = 0; instance < o.max_instances; ++instance) {
+      pcl::Indices free;
+      for (int i : region)
+        if (!claimed[i]) free.push_back(i);
+      if (free.size() < 10) break;
+      struct Candidate {
+        std::size_t model;
+        Eigen::Matrix4d T;
+        Verdict verdict;
+      };
+      std::optional<Candidate> best;
+      for (std::size_t m = 0; m < features_.size(); ++m) {
+        std::vector<Correspondence> usable;
+        for (const auto& c : corrs[r][m])
+          if (!claimed[c.scene]) usable.push_back(c);
+        log_->debug("region {} ({} points) model '{}': {} correspondences", r, region.size(),
+                    models_[m].id, usable.size());
+        if (static_cast<int>(usable.size()) < std::max(3, o.min_correspondences)) continue;
+        Hypothesis h;
+        {
+          StageTimer timer(t_hypotheses);
+          const std::uint32_t seed =
+              o.seed + 7919u * static_cast<std::uint32_t>(r) + 104729u * static_cast<std::uint32_t>(m) +
+              15485863u * static_cast<std::uint32_t>(instance);
+          h = ransac(usable, *scene, *features_[m]->cloud, o, seed);
+        }
+        if (h.inliers < o.min_inliers) continue;
+        Eigen::Matrix4d T;
+        {
+          StageTimer timer(t_refine);
+          T = refine(*scene, free, *features_[m], h.T, o);
+        }
+        StageTimer timer(t_verify);
+        Verdict v = verify(*scene, scene_tree, region, claimed, *features_[m], T, viewpoint, o);
+        log_->debug("region {} model '{}': {} of {} correspondences, support {:.2f}, visible "
+                    "{:.2f}, colour {:.2f}, fitness {:.2f}, overlap {:.2f}",
+                    r, models_[m].id, h.inliers, usable.size(), v.support, v.visible, v.colour,
+                    v.fitness, v.overlap);
+        if (v.visible < o.min_visible || v.fitness < o.min_fitness || v.overlap > o.max_overlap)
+          continue;
+        // Support is judged on the points still free, so a second instance counts.
+        const double free_support =
+            (v.support * static_cast<double>(region.size()) * (1.0 - v.overlap)) /
+            static_cast<double>(free.size());
+        if (free_support < o.min_support) continue;
+        if (!best || v.fitness > best->verdict.fitness) best = Candidate{m, T, std::move(v)};
+      }
+      if (!best) break;
+      Detection d;
+      d.model = best->model;
+      const Eigen::Matrix3d A = best->T.topLeftCorner<3, 3>();
+      d.scale = std::cbrt(A.determinant());
+      d.pose.linear() = A / d.scale;
+      d.pose.translation() = best->T.topRightCorner<3, 1>();
+      d.fitness = best->verdict.fitness;
+      d.support = best->verdict.support;
+      d.visible = best->verdict.visible;
+      d.rmse = best->verdict.rmse;
+      d.support_points = std::make_shared<Cloud>();
+      for (int i : best->verdict.supporting) {
+        d.mean_rgb += rgb_of((*scene)[i]);
+        d.support_points->push_back((*scene)[i]);
+        claimed[i] = true;
+      }
+      d.mean_rgb /= static_cast<double>(best->verdict.supporting.size());
+      out.detections.push_back(std::move(d));
+      found = true;
+    }
+    // A region no model explains is an object of no known kind.
+    if (!found) {
+      auto unknown = std::make_shared<Cloud>();
+      for (int i : region) unknown->push_back((*scene)[i]);
+      out.unmatched.push_back(std::move(unknown));
+    }
+  }
+  report();
+  return out;
+}
+
+}  // namespace sortcell::localfeatures
