@@ -24,3 +24,11 @@ if(SORTCELL_BUILD_TESTS)
   add_test(NAME program.unit COMMAND test_program)
   set_tests_properties(program.unit PROPERTIES LABELS unit)
 endif()
+
+# End to end through the CLI (needs the sortcell executable and the topic-tree,
+# robot-language and simulator plugins built).
+if(SORTCELL_BUILD_TESTS)
+  add_test(NAME program.cli
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/program_cli.sh $<TARGET_FILE:sortcell> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(program.cli PROPERTIES LABELS "unit")
+endif()

@@ -6,16 +6,15 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <limits>
-#include <mutex>
-#include <random>
-#include <sstream>
-
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_lma.hpp>
 #include <kdl/frames.hpp>
 #include <kdl/jntarray.hpp>
+#include <limits>
+#include <mutex>
+#include <random>
+#include <sstream>
 
 namespace sortcell::kinematics {
 namespace {
@@ -41,9 +40,9 @@ class CollectingHandler final : public console_bridge::OutputHandler {
 };
 
 KDL::Frame to_kdl(const urdf::Pose& pose) {
-  return KDL::Frame(KDL::Rotation::Quaternion(pose.rotation.x, pose.rotation.y, pose.rotation.z,
-                                              pose.rotation.w),
-                    KDL::Vector(pose.position.x, pose.position.y, pose.position.z));
+  return KDL::Frame(
+      KDL::Rotation::Quaternion(pose.rotation.x, pose.rotation.y, pose.rotation.z, pose.rotation.w),
+      KDL::Vector(pose.position.x, pose.position.y, pose.position.z));
 }
 
 Eigen::Isometry3d to_eigen(const KDL::Frame& f) {
@@ -92,8 +91,8 @@ class Arm final : public Kinematics {
     if (!finite(target)) return make_error("the target pose is not a finite number");
     const Eigen::Vector3d p = target.translation();
     if (seed.size() != n) {
-      return make_error("the seed has " + std::to_string(seed.size()) + " joint values, the arm has " +
-                        std::to_string(n));
+      return make_error("the seed has " + std::to_string(seed.size()) +
+                        " joint values, the arm has " + std::to_string(n));
     }
     if (p.norm() > reach_) {
       std::ostringstream s;

@@ -113,8 +113,9 @@ TEST_CASE("the table and every slot are reachable with the gripper pointing down
       for (double z : {0.02, 0.15, 0.30}) points.emplace_back(x, y, z);
     }
   }
-  for (const Eigen::Vector3d& slot : {Eigen::Vector3d(0.35, 0.65, 0), Eigen::Vector3d(0.35, -0.65, 0),
-                                     Eigen::Vector3d(-0.45, 0, 0), Eigen::Vector3d(0.95, 0, 0)}) {
+  for (const Eigen::Vector3d& slot :
+       {Eigen::Vector3d(0.35, 0.65, 0), Eigen::Vector3d(0.35, -0.65, 0),
+        Eigen::Vector3d(-0.45, 0, 0), Eigen::Vector3d(0.95, 0, 0)}) {
     points.push_back(slot + Eigen::Vector3d(0, 0, 0.15));
     points.push_back(slot + Eigen::Vector3d(0, 0, 0.30));
   }
@@ -122,8 +123,8 @@ TEST_CASE("the table and every slot are reachable with the gripper pointing down
     for (double yaw : {0.0, 1.2}) {
       const auto target = tool_down(p, yaw);
       auto q = arm->inverse(target, home_seed());
-      REQUIRE_MESSAGE(q.ok(), format_point(p) << " yaw " << yaw << ": "
-                                              << (q.ok() ? "" : q.message()));
+      REQUIRE_MESSAGE(q.ok(), format_point(p)
+                                  << " yaw " << yaw << ": " << (q.ok() ? "" : q.message()));
       CHECK(pose_error(arm->forward(*q), target) < 1e-4);
       CHECK(arm->forward(*q).linear().col(2).z() == doctest::Approx(-1.0).epsilon(1e-6));
     }
@@ -199,7 +200,8 @@ TEST_CASE("bad URDF files get errors naming the file") {
 </robot>)");
   auto nolimit = load_arm(unlimited);
   REQUIRE_FALSE(nolimit.ok());
-  CHECK(nolimit.message().find("joint 'j' needs a <limit> with lower < upper") != std::string::npos);
+  CHECK(nolimit.message().find("joint 'j' needs a <limit> with lower < upper") !=
+        std::string::npos);
   std::filesystem::remove_all(junk.parent_path());
   std::filesystem::remove_all(unlimited.parent_path());
 }

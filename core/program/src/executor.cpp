@@ -1,10 +1,10 @@
 #include "sortcell/program/executor.hpp"
 
-#include <cmath>
-#include <string>
-
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <string>
 
 namespace sortcell::program {
 namespace {
@@ -22,7 +22,8 @@ std::string faults_of(JointBus& bus) {
   auto state = bus.state();
   if (!state || state->faults.empty()) return "";
   std::string s = " [faults:";
-  for (const auto& f : state->faults) s += " " + (f.joint.empty() ? "bus" : f.joint) + ": " + f.reason + ";";
+  for (const auto& f : state->faults)
+    s += " " + (f.joint.empty() ? "bus" : f.joint) + ": " + f.reason + ";";
   s.back() = ']';
   return s;
 }
@@ -33,14 +34,22 @@ bool stopping(const std::atomic<bool>* stop) { return stop && stop->load(); }
 
 const char* check_code_name(int code) {
   switch (code) {
-    case kCheckInit: return "INIT";
-    case kCheckBegin: return "BEGIN";
-    case kCheckEnd: return "END";
-    case kCheckMove: return "MOVE";
-    case kCheckHand: return "HAND";
-    case kCheckTimer: return "TIMER";
-    case kCheckPause: return "PAUSE";
-    default: return nullptr;
+    case kCheckInit:
+      return "INIT";
+    case kCheckBegin:
+      return "BEGIN";
+    case kCheckEnd:
+      return "END";
+    case kCheckMove:
+      return "MOVE";
+    case kCheckHand:
+      return "HAND";
+    case kCheckTimer:
+      return "TIMER";
+    case kCheckPause:
+      return "PAUSE";
+    default:
+      return nullptr;
   }
 }
 
@@ -48,11 +57,12 @@ Status validate(const ExecutionMatrix& matrix, std::size_t joint_count) {
   for (std::size_t i = 0; i < matrix.rows.size(); ++i) {
     const MatrixRow& row = matrix.rows[i];
     if (!check_code_name(row.check_code)) {
-      return make_error(row_name(i, row) + ": undefined check code " + std::to_string(row.check_code) +
-                        "; nothing was run");
+      return make_error(row_name(i, row) + ": undefined check code " +
+                        std::to_string(row.check_code) + "; nothing was run");
     }
     if (!std::isfinite(row.duration) || row.duration < 0) {
-      return make_error(row_name(i, row) + ": the duration is not a finite number >= 0; nothing was run");
+      return make_error(row_name(i, row) +
+                        ": the duration is not a finite number >= 0; nothing was run");
     }
     const bool needs_joints = row.check_code == kCheckMove;
     if ((needs_joints || !row.joints.empty()) && row.joints.size() != joint_count) {
@@ -61,7 +71,8 @@ Status validate(const ExecutionMatrix& matrix, std::size_t joint_count) {
                         " joints; nothing was run");
     }
     for (double q : row.joints) {
-      if (!std::isfinite(q)) return make_error(row_name(i, row) + ": a joint value is not a number; nothing was run");
+      if (!std::isfinite(q))
+        return make_error(row_name(i, row) + ": a joint value is not a number; nothing was run");
     }
   }
   return {};
@@ -116,7 +127,8 @@ Status Executor::run(const ExecutionMatrix& matrix, JointBus& bus, Clock& clock,
         if (options_.on_pause) done = options_.on_pause(row);
         break;
       default:  // validate() let no other code through; kept for safety
-        return make_error(row_name(i, row) + ": undefined check code " + std::to_string(row.check_code));
+        return make_error(row_name(i, row) + ": undefined check code " +
+                          std::to_string(row.check_code));
     }
     if (!done) {
       const std::string faults = faults_of(bus);
@@ -135,7 +147,9 @@ namespace {
 class DryRunBus final : public JointBus {
  public:
   static ParamSpecs parameters() { return {}; }
-  explicit DryRunBus(std::size_t joints) { state_.positions.assign(joints, 0.0), state_.velocities.assign(joints, 0.0); }
+  explicit DryRunBus(std::size_t joints) {
+    state_.positions.assign(joints, 0.0), state_.velocities.assign(joints, 0.0);
+  }
 
  protected:
   Status on_configure(const Context&, const Params&) override { return {}; }

@@ -54,7 +54,8 @@ double symmetric_yaw(double yaw, const Eigen::Vector3d& p) {
   return azimuth + std::remainder(yaw - azimuth, M_PI);
 }
 
-std::optional<Eigen::Vector3d> slot_position(const CellGeometry& cell, const std::string& location) {
+std::optional<Eigen::Vector3d> slot_position(const CellGeometry& cell,
+                                             const std::string& location) {
   for (const auto& s : cell.slots) {
     if (s.location == location) return s.position;
   }
@@ -160,8 +161,9 @@ Result<Intention> interpret(const std::vector<Coverage>& coverage, const Semanti
       auto slot = slot_position(cell, dest.location);
       if (dest_pos.norm() == 0.0) {
         if (!slot) {
-          return make_error("the " + dest_name + " has no position: the map gives none and the cell " +
-                            "has no '" + dest.location + "' slot");
+          return make_error("the " + dest_name +
+                            " has no position: the map gives none and the cell " + "has no '" +
+                            dest.location + "' slot");
         }
         dest_pos = *slot;
       }
@@ -175,8 +177,8 @@ Result<Intention> interpret(const std::vector<Coverage>& coverage, const Semanti
     for (int id : cov.object_ids) {
       auto found = by_id.find(id);
       if (found == by_id.end()) {
-        return make_error("rule " + std::to_string(cov.rule.id) + " covers object " + std::to_string(id) +
-                          ", which is not in the map");
+        return make_error("rule " + std::to_string(cov.rule.id) + " covers object " +
+                          std::to_string(id) + ", which is not in the map");
       }
       if (taken.count(id)) continue;  // an object goes where its first rule sends it
       taken[id] = std::to_string(cov.rule.id);
@@ -184,14 +186,14 @@ Result<Intention> interpret(const std::vector<Coverage>& coverage, const Semanti
       const std::string label = describe_object(o);
       const Eigen::Vector3d c = o.pose.translation();
       if (!c.allFinite() || !o.extents.allFinite()) {
-        return make_error("the " + label + " (object " + std::to_string(id) + ") has no valid position");
+        return make_error("the " + label + " (object " + std::to_string(id) +
+                          ") has no valid position");
       }
       const Footprint f = footprint(o);
       if (f.width > options.gripper_opening) {
         char buf[200];
-        std::snprintf(buf, sizeof buf,
-                      "the %s at %s is %.0f mm wide; the gripper opens to %.0f mm", label.c_str(),
-                      at(c).c_str(), f.width * 1000, options.gripper_opening * 1000);
+        std::snprintf(buf, sizeof buf, "the %s at %s is %.0f mm wide; the gripper opens to %.0f mm",
+                      label.c_str(), at(c).c_str(), f.width * 1000, options.gripper_opening * 1000);
         return make_error(buf);
       }
 
@@ -201,13 +203,15 @@ Result<Intention> interpret(const std::vector<Coverage>& coverage, const Semanti
       t.destination = dest_name;
       const double top = c.z() + f.half_height, bottom = c.z() - f.half_height;
       const double depth = std::min(f.half_height, options.finger_length);
-      t.grasp = Eigen::Vector3d(c.x(), c.y(), std::max(top - depth, table_z + options.table_clearance));
+      t.grasp =
+          Eigen::Vector3d(c.x(), c.y(), std::max(top - depth, table_z + options.table_clearance));
       t.approach = t.grasp + Eigen::Vector3d(0, 0, options.approach_distance);
       // Round things: any yaw; long things: fingers across the long side.
       const double yaw = f.length > 1.2 * f.width ? f.yaw : 0.0;
       t.yaw = symmetric_yaw(yaw, t.grasp);
       const double hanging = t.grasp.z() - bottom;  // how far the object hangs below the tool point
-      t.place = Eigen::Vector3d(dest_pos.x(), dest_pos.y(), rim + options.release_clearance + hanging);
+      t.place =
+          Eigen::Vector3d(dest_pos.x(), dest_pos.y(), rim + options.release_clearance + hanging);
       t.place_above = t.place + Eigen::Vector3d(0, 0, options.approach_distance);
 
       const double travel = std::max({intention.safe_height, t.approach.z(), t.place_above.z()});
@@ -218,9 +222,12 @@ Result<Intention> interpret(const std::vector<Coverage>& coverage, const Semanti
       }
       // The backend places with the gripper turned as far as the arm turns (no wrist roll).
       const double place_yaw = std::remainder(
-          t.yaw + std::atan2(t.place.y(), t.place.x()) - std::atan2(t.grasp.y(), t.grasp.x()), 2 * M_PI);
-      for (const auto& point : {t.place, t.place_above, Eigen::Vector3d(t.place.x(), t.place.y(), travel)}) {
-        if (auto s = reachable(point, place_yaw, "the " + dest_name, dest_pos); !s) return s.error();
+          t.yaw + std::atan2(t.place.y(), t.place.x()) - std::atan2(t.grasp.y(), t.grasp.x()),
+          2 * M_PI);
+      for (const auto& point :
+           {t.place, t.place_above, Eigen::Vector3d(t.place.x(), t.place.y(), travel)}) {
+        if (auto s = reachable(point, place_yaw, "the " + dest_name, dest_pos); !s)
+          return s.error();
       }
       intention.tasks.push_back(std::move(t));
     }

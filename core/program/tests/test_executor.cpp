@@ -1,7 +1,7 @@
 #include <doctest/doctest.h>
+#include <spdlog/sinks/null_sink.h>
 
 #include <filesystem>
-#include <spdlog/sinks/null_sink.h>
 
 #include "sortcell/kinematics/arm.hpp"
 #include "sortcell/plugin_library.hpp"
@@ -26,7 +26,8 @@ struct Rig {
     REQUIRE(loaded.ok());
     arm = std::move(*loaded);
     context.instance_name = "joint_bus";
-    context.logger = std::make_shared<spdlog::logger>("joint_bus", std::make_shared<spdlog::sinks::null_sink_mt>());
+    context.logger = std::make_shared<spdlog::logger>(
+        "joint_bus", std::make_shared<spdlog::sinks::null_sink_mt>());
     context.clock = &clock;
     context.cell = &cell;
     context.kinematics = arm.get();
@@ -37,7 +38,8 @@ struct Rig {
       auto created = library->create<JointBus>();
       REQUIRE(created.ok());
       bus = *created;
-      auto params = validate_params(YAML::Load("{}"), library->info().parameters, "t", "simulator", {});
+      auto params =
+          validate_params(YAML::Load("{}"), library->info().parameters, "t", "simulator", {});
       REQUIRE(params.ok());
       REQUIRE(bus->configure(context, params.params).ok());
     } else {
@@ -93,7 +95,8 @@ TEST_CASE("check code names; undefined codes stop before anything runs") {
 
   m = program_matrix(*rig.arm);
   m.rows[4].joints.pop_back();
-  CHECK(executor.run(m, *rig.bus, rig.clock).message().find("5 joint values for an arm of 6") != std::string::npos);
+  CHECK(executor.run(m, *rig.bus, rig.clock).message().find("5 joint values for an arm of 6") !=
+        std::string::npos);
   m = program_matrix(*rig.arm);
   m.rows[4].duration = std::nan("");
   CHECK_FALSE(executor.run(m, *rig.bus, rig.clock).ok());
@@ -104,7 +107,11 @@ TEST_CASE("a matrix runs row by row on the bus and on the clock") {
     Rig rig(simulator);
     const ExecutionMatrix m = program_matrix(*rig.arm);
     int pauses = 0;
-    Executor executor({[&](const MatrixRow&) { ++pauses; return Status(); }, 0.05});
+    Executor executor({[&](const MatrixRow&) {
+                         ++pauses;
+                         return Status();
+                       },
+                       0.05});
     std::vector<int> codes;
     auto status = executor.run(m, *rig.bus, rig.clock, nullptr,
                                [&](const MatrixRow& r) { codes.push_back(r.check_code); });
@@ -114,7 +121,8 @@ TEST_CASE("a matrix runs row by row on the bus and on the clock") {
     CHECK(pauses == 1);
     auto state = rig.bus->state();
     REQUIRE(state.ok());
-    for (int i = 0; i < 6; ++i) CHECK(state->positions[i] == doctest::Approx(m.rows[11].joints[i]).epsilon(1e-3));
+    for (int i = 0; i < 6; ++i)
+      CHECK(state->positions[i] == doctest::Approx(m.rows[11].joints[i]).epsilon(1e-3));
     CHECK(state->gripper_closed);
     CHECK(rig.clock.now() >= 10 * 0.2 + 1.25 - 1e-9);  // the moves and the timer took their time
   }
@@ -142,8 +150,9 @@ TEST_CASE("a bus fault stops the program with the row and the fault") {
   // A second simulator, told to fail joint_2 at its third motion command.
   auto created = rig.library->create<JointBus>();
   REQUIRE(created.ok());
-  auto params = validate_params(YAML::Load("{faults: [{kind: error, joint: joint_2, at_command: 3}]}"),
-                                rig.library->info().parameters, "t", "simulator", {});
+  auto params =
+      validate_params(YAML::Load("{faults: [{kind: error, joint: joint_2, at_command: 3}]}"),
+                      rig.library->info().parameters, "t", "simulator", {});
   REQUIRE_MESSAGE(params.ok(), (params.ok() ? "" : params.problems.front().format()));
   REQUIRE((*created)->configure(rig.context, params.params).ok());
   Executor executor;

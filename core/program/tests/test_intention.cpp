@@ -119,14 +119,18 @@ TEST_CASE("a destination without a pose in the map stands in its cell slot") {
 }
 
 TEST_CASE("programming options are read with positions of their problems") {
-  auto ok = program::read_intention_options(YAML::Load("{approach_distance: 0.08, speed: 0.3}"), "c.yaml");
+  auto ok = program::read_intention_options(YAML::Load("{approach_distance: 0.08, speed: 0.3}"),
+                                            "c.yaml");
   REQUIRE(ok.ok());
   CHECK(ok->approach_distance == 0.08);
   CHECK(ok->speed == 0.3);
-  auto bad = program::read_intention_options(YAML::Load("approach_distance: 9\nspeeed: 0.3\n"), "c.yaml");
+  auto bad =
+      program::read_intention_options(YAML::Load("approach_distance: 9\nspeeed: 0.3\n"), "c.yaml");
   REQUIRE_FALSE(bad.ok());
-  CHECK(bad.message().find("c.yaml:1:20: error: approach_distance: expected a number from 0.01 to 0.5") !=
+  CHECK(bad.message().find(
+            "c.yaml:1:20: error: approach_distance: expected a number from 0.01 to 0.5") !=
         std::string::npos);
-  CHECK(bad.message().find("c.yaml:2:1: error: unknown programming option 'speeed'") != std::string::npos);
+  CHECK(bad.message().find("c.yaml:2:1: error: unknown programming option 'speeed'") !=
+        std::string::npos);
   CHECK(program::read_intention_options(YAML::Node(), "c.yaml").ok());
 }

@@ -2,12 +2,11 @@
 // orocos-kdl. Implements the Kinematics service of sortcell/services.hpp.
 #pragma once
 
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "sortcell/result.hpp"
 #include "sortcell/services.hpp"

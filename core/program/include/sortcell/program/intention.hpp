@@ -3,10 +3,10 @@
 // checked for reachability before any program is written.
 #pragma once
 
+#include <yaml-cpp/yaml.h>
+
 #include <string>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "sortcell/result.hpp"
 #include "sortcell/rule_matcher.hpp"
@@ -16,13 +16,13 @@
 namespace sortcell::program {
 
 struct IntentionOptions {
-  double approach_distance = 0.10;   // m: approach and leave this far above grasp and release
-  double finger_length = 0.04;       // m: deepest the fingers reach below an object's top
-  double table_clearance = 0.01;     // m: the tool point stays this far above the table
-  double release_clearance = 0.03;   // m: the object's bottom above the container's rim at release
-  double gripper_opening = 0.14;     // m: the widest object the fingers close around
-  double container_height = 0.10;    // m: a container's height when the map gives none
-  double speed = 0.2;                // m/s: Cartesian speed of the program's straight moves
+  double approach_distance = 0.10;  // m: approach and leave this far above grasp and release
+  double finger_length = 0.04;      // m: deepest the fingers reach below an object's top
+  double table_clearance = 0.01;    // m: the tool point stays this far above the table
+  double release_clearance = 0.03;  // m: the object's bottom above the container's rim at release
+  double gripper_opening = 0.14;    // m: the widest object the fingers close around
+  double container_height = 0.10;   // m: a container's height when the map gives none
+  double speed = 0.2;               // m/s: Cartesian speed of the program's straight moves
 };
 
 // Reads the options from a YAML map (keys as the field names); every problem
