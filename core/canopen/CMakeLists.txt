@@ -22,6 +22,12 @@ sortcell_target_defaults(sortcell_canopen)
 install(TARGETS sortcell_canopen LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
+# Simulated drives on a real CAN interface (vcan0), to try the socketcan bus without hardware.
+add_executable(sortcell-drive-sim tools/drive_sim.cpp)
+target_link_libraries(sortcell-drive-sim PRIVATE sortcell_canopen)
+sortcell_target_defaults(sortcell-drive-sim)
+install(TARGETS sortcell-drive-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 if(SORTCELL_BUILD_TESTS)
   add_executable(test_canopen
     tests/main.cpp
@@ -33,4 +39,8 @@ if(SORTCELL_BUILD_TESTS)
   sortcell_target_defaults(test_canopen)
   add_test(NAME canopen.unit COMMAND test_canopen)
   set_tests_properties(canopen.unit PROPERTIES LABELS "unit")
+  # Without the interface (or without SocketCAN) it must say so and exit 1.
+  add_test(NAME canopen.drive_sim_no_interface COMMAND sortcell-drive-sim --interface scnone0)
+  set_tests_properties(canopen.drive_sim_no_interface PROPERTIES LABELS "unit"
+    PASS_REGULAR_EXPRESSION "error: cannot open CAN interface|error: CAN interface 'scnone0' not found")
 endif()

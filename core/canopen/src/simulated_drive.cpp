@@ -424,7 +424,7 @@ void SimulatedDrive::on_frame(const Frame& frame, double now, std::vector<Frame>
 
 // ----- the network -----
 
-SimulatedNetwork::SimulatedNetwork(std::unique_ptr<SocketPairEnd> end, Clock& clock, double step)
+SimulatedNetwork::SimulatedNetwork(std::unique_ptr<CanTransport> end, Clock& clock, double step)
     : end_(std::move(end)), clock_(clock), step_(step) {}
 
 SimulatedDrive& SimulatedNetwork::add_drive(std::uint8_t node) {
@@ -447,7 +447,7 @@ void SimulatedNetwork::inject(const Frame& frame) { (void)end_->send(frame); }
 bool SimulatedNetwork::drain() {
   bool answered = false;
   for (;;) {
-    auto got = end_->poll();
+    auto got = end_->receive(0.0);
     if (!got || !got->has_value()) break;
     from_master_.push_back(**got);
     std::vector<Frame> out;

@@ -103,12 +103,13 @@ class SimulatedDrive {
   std::vector<Armed> armed_;
 };
 
-// Drives behind one end of a socketpair. Installed as the master end's idle
-// handler, it answers frames as they arrive and advances the clock in `step`
-// slices while the master waits, so a whole session runs on simulated time.
+// Drives on a transport: the far end of a socketpair (installed as the master
+// end's idle handler, it answers frames as they arrive and advances the clock
+// in `step` slices while the master waits, so a whole session runs on
+// simulated time), or a real CAN interface such as vcan0 on the real clock.
 class SimulatedNetwork {
  public:
-  SimulatedNetwork(std::unique_ptr<SocketPairEnd> end, Clock& clock, double step = 0.001);
+  SimulatedNetwork(std::unique_ptr<CanTransport> end, Clock& clock, double step = 0.001);
 
   SimulatedDrive& add_drive(std::uint8_t node);
   SimulatedDrive* drive(std::uint8_t node);
@@ -127,7 +128,7 @@ class SimulatedNetwork {
   bool drain();  // true if something was sent to the master
   void send(const std::vector<Frame>& frames);
 
-  std::unique_ptr<SocketPairEnd> end_;
+  std::unique_ptr<CanTransport> end_;
   Clock& clock_;
   double step_;
   std::vector<std::unique_ptr<SimulatedDrive>> drives_;
