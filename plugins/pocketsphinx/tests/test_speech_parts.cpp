@@ -1,0 +1,190 @@
+// The parts of the pocketsphinx SpeechIO: audio files, resampling, VAD, the
+// grammar generator, the decoder (on PocketSphinx's own test utterance), espeak-ng.
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+#include "audio.hpp"
+#include "decoder.hpp"
+#include "grammar.hpp"
+#include "sortcell/understanding/lexicon.hpp"
+#include "voice.hpp"
+
+using namespace sortcell;
+using namespace sortcell::speech;
+
+namespace {
+
+const std::string kModel = "/usr/share/pocketsphinx/model/en-us";
+
+std::filesystem::path temp_dir(const std::string& name) {
+  std::random_device rd;
+  auto dir = std::filesystem::temp_directory_path() /
+             ("sortcell-speech-" + name + "-" + std::to_string(rd()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+Audio tone(double hz, double seconds, int rate, double amplitude = 8000.0) {
+  Audio a;
+  a.sample_rate = rate;
+  a.samples.resize(std::size_t(seconds * rate));
+  for (std::size_t i = 0; i < a.samples.size(); ++i)
+    a.samples[i] = std::int16_t(amplitude * std::sin(2 * std::numbers::pi * hz * double(i) / rate));
+  return a;
+}
+
+Audio concat(std::initializer_list<Audio> parts) {
+  Audio out;
+  out.sample_rate = parts.begin()->sample_rate;
+  for (const auto& p : parts) out.samples.insert(out.samples.end(), p.samples.begin(), p.samples.end());
+  return out;
+}
+
+// Zero crossings per second / 2: the frequency of a clean tone.
+double frequency(const Audio& a) {
+  int crossings = 0;
+  for (std::size_t i = 1; i < a.samples.size(); ++i)
+    crossings += (a.samples[i - 1] < 0) != (a.samples[i] < 0);
+  return crossings / 2.0 / a.seconds();
+}
+
+DecoderOptions decoder_options() {
+  DecoderOptions o;
+  o.model_dir = kModel + "/en-us";
+  o.dictionary = kModel + "/cmudict-en-us.dict";
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("WAV files round-trip; bad files are refused with the file named; writes are atomic") {
+  const auto dir = temp_dir("wav");
+  Audio a = tone(440.0, 0.5, 22050);
+  REQUIRE(write_wav(dir / "a.wav", a).ok());
+  auto back = read_wav(dir / "a.wav");
+  REQUIRE(back.ok());
+  CHECK(back->sample_rate == 22050);
+  CHECK(back->samples == a.samples);
+  CHECK_FALSE(std::filesystem::exists(dir / "a.wav.tmp"));
+
+  std::ofstream(dir / "junk.wav") << "this is not audio";
+  auto junk = read_wav(dir / "junk.wav");
+  REQUIRE_FALSE(junk.ok());
+  CHECK(junk.message().find("junk.wav") != std::string::npos);
+  CHECK(junk.message().find("RIFF") != std::string::npos);
+  CHECK_FALSE(read_wav(dir / "missing.wav").ok());
+  // A failed write leaves the good file alone.
+  CHECK_FALSE(write_wav(dir / "a.wav" / "inside.wav", a).ok());
+  CHECK(read_wav(dir / "a.wav").ok());
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("resampling keeps a tone's frequency and removes what the new rate cannot carry") {
+  const Audio a = tone(1000.0, 1.0, 22050);
+  const Audio b = resample(a, 16000);
+  CHECK(b.sample_rate == 16000);
+  CHECK(b.samples.size() == 16000);
+  CHECK(frequency(b) == doctest::Approx(1000.0).epsilon(0.01));
+  // 10 kHz is above the 8 kHz Nyquist of 16 kHz audio: it must (nearly) vanish.
+  const Audio high = resample(tone(10000.0, 0.5, 44100), 16000);
+  CHECK(energy_db(high.samples.data(), high.samples.size()) < -50.0);
+}
+
+TEST_CASE("the VAD finds speech-like sound between silences, and nothing in noise alone") {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 30.0);
+  auto quiet = [&](double s) {
+    Audio a;
+    a.samples.resize(std::size_t(s * 16000));
+    for (auto& x : a.samples) x = std::int16_t(noise(rng));
+    return a;
+  };
+  const Audio clip = concat({quiet(1.0), tone(300.0, 0.8, 16000), quiet(1.0)});
+  const auto span = speech_span(clip, VadOptions{});
+  // 0.8 s of tone plus about 0.25 s padding each side.
+  CHECK(double(span.size()) / 16000 == doctest::Approx(1.3).epsilon(0.1));
+  CHECK(speech_span(quiet(2.0), VadOptions{}).empty());
+
+  // Streaming: two utterances, cut at the silence between them.
+  Vad vad;
+  const Audio two = concat({quiet(0.5), tone(300.0, 0.5, 16000), quiet(1.0), tone(500.0, 0.5, 16000), quiet(1.0)});
+  int utterances = 0;
+  for (std::size_t i = 0; i < two.samples.size(); i += 1600) {
+    if (vad.feed(&two.samples[i], std::min<std::size_t>(1600, two.samples.size() - i))) {
+      ++utterances;
+      CHECK(vad.take().size() > 8000);
+    }
+  }
+  CHECK(utterances == 2);
+}
+
+TEST_CASE("the grammar holds the lexicon's words, weights the scene, and leaves out unpronounceable words") {
+  auto lexicon = understanding::load_lexicon(SORTCELL_LEXICON_DIR "/en.yaml");
+  REQUIRE_MESSAGE(lexicon.ok(), (lexicon.ok() ? "" : lexicon.message()));
+  Vocabulary scene;
+  scene.scene_objects = {"apple"};
+  scene.locations = {"left", "right"};
+  auto knows = [](const std::string& w) { return w != "carambola" && w != "carambolas"; };
+  const Grammar g = build_grammar(*lexicon, scene, knows, GrammarOptions{});
+  for (const char* word : {" basket", " bananas", " put", " please", " red", " left", " two", " stop"})
+    CHECK_MESSAGE(g.jsgf.find(word) != std::string::npos, word);
+  CHECK(g.jsgf.find("/3/ apple") != std::string::npos);  // the scene's object
+  CHECK(g.jsgf.find("/1/ banana") != std::string::npos);  // still there, lighter
+  CHECK(g.jsgf.find("carambola") == std::string::npos);
+  CHECK(std::find(g.skipped.begin(), g.skipped.end(), "carambola") != g.skipped.end());
+}
+
+TEST_CASE("a pronunciation dictionary with a bad line is refused with file and line") {
+  const auto dir = temp_dir("dic");
+  std::ofstream(dir / "bad.dic") << "# comment\ncarambola K AE R AH M B OW L AH\nkiwi k iy w iy\n";
+  auto bad = read_dictionary(dir / "bad.dic");
+  REQUIRE_FALSE(bad.ok());
+  CHECK(bad.message().find("bad.dic:3:") != std::string::npos);
+  std::ofstream(dir / "good.dic") << "carambola K AE R AH M B OW L AH  # star fruit\n";
+  auto good = read_dictionary(dir / "good.dic");
+  REQUIRE(good.ok());
+  REQUIRE(good->size() == 1);
+  CHECK((*good)[0].phones == "K AE R AH M B OW L AH");
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("PocketSphinx's own test utterance decodes as 'go forward ten meters' with its grammar") {
+  const std::filesystem::path raw = SPEECH_TEST_DATA "/test/data/goforward.raw";
+  const std::filesystem::path gram = SPEECH_TEST_DATA "/test/data/goforward.gram";
+  if (!std::filesystem::exists(raw)) {
+    MESSAGE("shared speech data missing: skipped");
+    return;
+  }
+  auto decoder = Decoder::create(decoder_options());
+  REQUIRE_MESSAGE(decoder.ok(), (decoder.ok() ? "" : decoder.message()));
+  std::stringstream jsgf;
+  jsgf << std::ifstream(gram).rdbuf();
+  REQUIRE((*decoder)->set_grammar(jsgf.str()).ok());
+  auto audio = read_audio(raw);
+  REQUIRE(audio.ok());
+  auto h = (*decoder)->decode(audio->samples);
+  REQUIRE(h.ok());
+  CHECK(h->text == "go forward ten meters");
+  CHECK(h->frames > 200);
+  // The words fit the sound about as well as free phones do.
+  CHECK(h->gap() < 0.5);
+}
+
+TEST_CASE("espeak-ng speaks English and Mandarin without an audio device") {
+  auto en = synthesise("Sorting is completed.", VoiceSettings{});
+  REQUIRE_MESSAGE(en.ok(), (en.ok() ? "" : en.message()));
+  CHECK(en->seconds() > 0.5);
+  CHECK(energy_db(en->samples.data(), en->samples.size()) > -40.0);
+  auto zh = synthesise("分拣完成了。", VoiceSettings{"cmn", 160, 50});
+  REQUIRE(zh.ok());
+  CHECK(zh->seconds() > 0.5);
+  auto none = synthesise("hello", VoiceSettings{"no-such-voice", 160, 50});
+  REQUIRE_FALSE(none.ok());
+  CHECK(none.message().find("no-such-voice") != std::string::npos);
+}
