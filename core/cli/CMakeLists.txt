@@ -3,6 +3,7 @@ add_executable(sortcell
   cli_support.cpp
   cmd_plugins.cpp
   cmd_config.cpp
+  cmd_program.cpp
   cmd_parse.cpp
   cmd_eval_commands.cpp
   cmd_synth.cpp
@@ -12,5 +13,6 @@ add_executable(sortcell
 target_link_libraries(sortcell PRIVATE sortcell_kernel CLI11::CLI11)
 target_link_libraries(sortcell PRIVATE sortcell_perception sortcell_scene sortcell_render)
 target_link_libraries(sortcell PRIVATE sortcell_understanding)  # parse, eval-commands
+target_link_libraries(sortcell PRIVATE sortcell_program sortcell_understanding)
 sortcell_target_defaults(sortcell)
 install(TARGETS sortcell RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

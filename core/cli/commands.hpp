@@ -24,6 +24,7 @@ std::string default_config_option();
 
 void add_plugins_command(CLI::App& root);
 void add_config_command(CLI::App& root);
+void add_program_command(CLI::App& root);
 void add_synth_command(CLI::App& root);
 void add_parse_command(CLI::App& root);
 void add_eval_commands_command(CLI::App& root);

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
 
   add_plugins_command(app);
   add_config_command(app);
+  add_program_command(app);
   add_synth_command(app);
   add_parse_command(app);
   add_eval_commands_command(app);
