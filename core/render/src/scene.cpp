@@ -22,6 +22,15 @@ CellGeometry default_cell() {
   return cell;
 }
 
+CellGeometry complete_cell(CellGeometry cell) {
+  const CellGeometry d = default_cell();
+  if (cell.camera.T_robot_camera.isApprox(Eigen::Isometry3d::Identity())) {
+    cell.camera.T_robot_camera = d.camera.T_robot_camera;
+  }
+  if (cell.slots.empty()) cell.slots = d.slots;
+  return cell;
+}
+
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -420,6 +429,38 @@ Status write_scene(const fs::path& dir, const SyntheticScene& scene) {
   if (auto s = scene::save_cloud_binary(dir / "scene.pcd", *scene.cloud); !s) return s;
   if (auto s = scene::write_semantic_map(dir / "truth.xml", scene.truth); !s) return s;
   return scene::write_camera_yaml(dir / "camera.yaml", scene.camera);
+}
+
+Result<std::vector<ModelView>> render_model_views(const ModelCatalogue& catalogue,
+                                                  const std::string& model,
+                                                  const std::string& colour, double scale,
+                                                  int count, double distance,
+                                                  double elevation_deg,
+                                                  RenderOptions options) {
+  auto mesh = catalogue.mesh(model, colour);
+  if (!mesh) return mesh.error();
+  auto box = catalogue.box(model);
+  if (!box) return box.error();
+  const Eigen::Vector3d centre = scale * box->center().cast<double>();
+  std::vector<Instance> scene = {
+      {std::make_shared<Mesh>(make_table({-1.0f, -1.0f}, {1.0f, 1.0f}, {0.70f, 0.66f, 0.58f})),
+       Eigen::Isometry3d::Identity(), 1.0, 0},
+      {*mesh, Eigen::Isometry3d::Identity(), scale, 1}};
+  std::vector<ModelView> views;
+  const std::uint64_t seed = options.seed;
+  for (int i = 0; i < count; ++i) {
+    const double azimuth = 2.0 * std::numbers::pi * i / count;
+    const double e = elevation_deg * kDeg;
+    const Eigen::Vector3d eye =
+        centre + distance * Eigen::Vector3d(std::cos(e) * std::cos(azimuth),
+                                            std::cos(e) * std::sin(azimuth), std::sin(e));
+    ModelView view;
+    view.camera = look_at_camera(eye, centre);
+    options.seed = seed + static_cast<std::uint64_t>(i);
+    view.cloud = render(scene, view.camera, options).cloud;
+    views.push_back(std::move(view));
+  }
+  return views;
 }
 
 Image colour_image(const Cloud& cloud) {

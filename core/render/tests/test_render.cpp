@@ -315,3 +315,21 @@ TEST_CASE("a rendered checkerboard shows its squares where the camera model puts
     }
   }
 }
+
+TEST_CASE("model views circle the object and see it from every side") {
+  auto views = render_model_views(catalogue(), "017_orange", "", 1.0, 4, 0.6, 40.0);
+  REQUIRE(views.ok());
+  REQUIRE(views->size() == 4);
+  auto box = catalogue().box("017_orange");
+  REQUIRE(box.ok());
+  for (const auto& v : *views) {
+    std::size_t on_object = 0;
+    for (const auto& p : v.cloud->points) {
+      if (!std::isfinite(p.z)) continue;
+      const Eigen::Vector3d q = to_robot(v.camera, p);
+      on_object += q.z() > 0.01 && box->cast<double>().exteriorDistance(q) < 0.01;
+    }
+    CHECK(on_object > 1000);
+  }
+  CHECK_FALSE(render_model_views(catalogue(), "no_such_model", "", 1.0, 2, 0.6, 40.0).ok());
+}

@@ -29,6 +29,9 @@ struct PlacementOptions {
 // The default cell of DESIGN.md ("Default cell geometry"): table, slots, camera at
 // (1.25, 0, 0.75) looking at (0.55, 0, 0).
 CellGeometry default_cell();
+// `cell` with what it leaves unset taken from default_cell(): the camera (when its pose is
+// the identity) and the destination slots (when there are none).
+CellGeometry complete_cell(CellGeometry cell);
 
 // World objects for a spec. Explicit poses are kept as written; the other objects get
 // a random yaw (and, with options, tilt, size and piles) on the table's work area,
@@ -79,6 +82,21 @@ Result<SyntheticScene> synthesise(const scene::WorldSpec& spec, const CellGeomet
 
 // DIR/scene.pcd (binary organised XYZRGBA), DIR/truth.xml, DIR/camera.yaml.
 Status write_scene(const std::filesystem::path& dir, const SyntheticScene& scene);
+
+// Views for object modelling (`sortcell model build`): the model stands on a table
+// (z = 0) with its model frame at the origin of the common frame; `count` cameras circle
+// it at `distance` m, `elevation_deg` above the table, looking at the model's box centre.
+// Each view's camera.T_robot_camera is its T_common_camera.
+struct ModelView {
+  Cloud::Ptr cloud;
+  Camera camera;
+};
+Result<std::vector<ModelView>> render_model_views(const ModelCatalogue& catalogue,
+                                                  const std::string& model,
+                                                  const std::string& colour, double scale,
+                                                  int count, double distance,
+                                                  double elevation_deg,
+                                                  RenderOptions options = {});
 
 // The colour image of an organised cloud (black where there is no return).
 Image colour_image(const Cloud& cloud);
