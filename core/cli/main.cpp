@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
   add_synth_command(app);
   add_parse_command(app);
   add_eval_commands_command(app);
+  add_recognise_command(app);
+  add_eval_command(app);
 
   try {
     app.parse(argc, argv);
