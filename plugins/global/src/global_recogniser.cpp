@@ -1,0 +1,392 @@
+// Recogniser `global`: segment first (table plane, clusters on the image grid),
+// then name each cluster by the nearest model view in size, colour and global
+// shape; the pose comes from that view (box centre behind the visible side,
+// rotation in the table frame), refined by ICP where the model is not symmetric.
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include "features.hpp"
+#include "sortcell/perception/colour.hpp"
+#include "sortcell/perception/preprocess.hpp"
+#include "sortcell/recogniser.hpp"
+#include "sortcell/scene/model_library.hpp"
+#include "view_library.hpp"
+
+namespace sortcell::global {
+namespace {
+
+namespace pp = sortcell::perception;
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+struct Candidate {
+  Match match;
+  Measurement measurement;
+  pp::Indices indices;
+};
+
+}  // namespace
+
+class GlobalRecogniser final : public Recogniser {
+ public:
+  static ParamSpecs parameters() {
+    return {
+        required(param_path("models", std::nullopt, "folder of object models")),
+        param_bool("crop_to_table", true, "keep only points above the cell's table work area"),
+        param_double("max_object_height", 0.30, 0.01, 2.0,
+                     "highest object top above the table (m)"),
+        param_double("plane_distance", 0.008, 0.001, 0.05,
+                     "RANSAC table-plane inlier distance (m)"),
+        param_int("plane_iterations", 200, 10, 10000, "RANSAC iterations of the plane fit"),
+        param_double("plane_max_tilt_deg", 15.0, 0.0, 90.0,
+                     "largest angle of the table normal from robot z; 0 = any plane"),
+        param_double("plane_max_offset", 0.05, 0.0, 1.0,
+                     "fitted plane farther than this from the cell's table height is ignored (m)"),
+        param_double("min_height", 0.006, 0.0, 0.05, "points lower above the table are table (m)"),
+        param_double("cluster_tolerance", 0.008, 0.001, 0.1, "largest gap inside a cluster (m)"),
+        param_int("cluster_pixel_radius", 2, 1, 8, "organised clustering neighbourhood (pixels)"),
+        param_int("min_cluster_points", 40, 3, 1000000, "smaller clusters are noise"),
+        param_int("max_cluster_points", 200000, 10, 10000000, "larger clusters are dropped"),
+        param_string("descriptor", "vfh", "global shape descriptor",
+                     {"none", "vfh", "cvfh", "esf"}),
+        param_double("descriptor_voxel", 0.005, 0.001, 0.05,
+                     "down-sampling before the descriptor (m)"),
+        param_double("normal_radius", 0.015, 0.003, 0.1, "normal estimation radius (m)"),
+        param_double("size_sigma", 0.08, 0.01, 1.0, "log-size difference worth one distance unit"),
+        param_double("size_softening", 0.005, 0.0, 0.1,
+                     "added to every size before the log ratio (m): thin extents are noisy"),
+        param_double("colour_weight", 2.0, 0.0, 100.0, "weight of the colour histogram distance"),
+        param_double("shape_weight", 1.0, 0.0, 100.0, "weight of the shape descriptor distance"),
+        param_double("max_match_distance", 2.5, 0.01, 100.0,
+                     "embedding distance above which a cluster is unknown"),
+        param_int("views", 60, 4, 2000, "rendered views per model"),
+        param_double("view_min_elevation_deg", 10.0, -90.0, 90.0, "lowest view elevation (deg)"),
+        param_doubles("scales", {0.8, 0.9, 1.0, 1.1, 1.2}, "model sizes the views stand for"),
+        param_int("max_split", 4, 1, 8,
+                  "most objects a cluster is split into when it matches nothing"),
+        param_string("icp", "asymmetric", "which models get ICP refinement",
+                     {"none", "asymmetric", "all"}),
+        param_int("icp_iterations", 15, 1, 200, "ICP iterations"),
+        param_double("icp_max_distance", 0.01, 0.001, 0.1, "ICP correspondence distance (m)"),
+        param_double("icp_min_inliers", 0.6, 0.0, 1.0,
+                     "refined objects with fewer cluster points near the model are unknown"),
+        param_int("seed", 42, 0, 1 << 30, "RANSAC seed"),
+    };
+  }
+
+ protected:
+  Status on_configure(const Context& ctx, const Params& p) override {
+    plane_.distance = p.get_double("plane_distance");
+    plane_.max_iterations = static_cast<int>(p.get_int("plane_iterations"));
+    plane_.max_tilt_deg = p.get_double("plane_max_tilt_deg");
+    plane_.seed = static_cast<std::uint32_t>(p.get_int("seed"));
+    plane_.min_inlier_fraction = 0.05;
+    plane_max_offset_ = p.get_double("plane_max_offset");
+    crop_ = p.get_bool("crop_to_table");
+    max_height_ = p.get_double("max_object_height");
+    min_height_ = p.get_double("min_height");
+    cluster_.tolerance = p.get_double("cluster_tolerance");
+    cluster_.pixel_radius = static_cast<int>(p.get_int("cluster_pixel_radius"));
+    cluster_.min_size = static_cast<int>(p.get_int("min_cluster_points"));
+    cluster_.max_size = static_cast<int>(p.get_int("max_cluster_points"));
+    max_distance_ = p.get_double("max_match_distance");
+    max_split_ = static_cast<int>(p.get_int("max_split"));
+    icp_mode_ = p.get_string("icp");
+    icp_.iterations = static_cast<int>(p.get_int("icp_iterations"));
+    icp_.max_distance = p.get_double("icp_max_distance");
+    icp_min_inliers_ = p.get_double("icp_min_inliers");
+    auto kind = parse_descriptor(p.get_string("descriptor"));
+    if (!kind) return kind.error();
+    measure_.descriptor.kind = *kind;
+    measure_.descriptor.voxel = p.get_double("descriptor_voxel");
+    measure_.descriptor.normal_radius = p.get_double("normal_radius");
+    EmbeddingWeights weights;
+    weights.size_sigma = p.get_double("size_sigma");
+    weights.size_softening = p.get_double("size_softening");
+    weights.colour_weight = p.get_double("colour_weight");
+    weights.shape_weight = p.get_double("shape_weight");
+    ViewOptions views;
+    views.count = static_cast<int>(p.get_int("views"));
+    views.min_elevation_deg = p.get_double("view_min_elevation_deg");
+    views.min_height = min_height_;
+    views.scales = p.get_doubles("scales");
+    if (views.scales.empty()) return make_error("parameter 'scales' must not be empty");
+    for (double s : views.scales)
+      if (!(s > 0.1 && s < 10))
+        return make_error("parameter 'scales': values must lie in (0.1, 10)");
+    min_scale_ = *std::min_element(views.scales.begin(), views.scales.end());
+    max_scale_ = *std::max_element(views.scales.begin(), views.scales.end());
+    if (ctx.cell) cell_ = *ctx.cell;
+
+    const auto t0 = Clock::now();
+    auto library = scene::load_model_library(p.get_path("models"));
+    if (!library) return library.error();
+    auto built =
+        ViewLibrary::build(std::move(*library), views, measure_, weights, ctx.cache_dir, log());
+    if (!built) return built.error();
+    views_ = std::move(*built);
+    log().info("{} model views ready in {:.0f} ms{}", views_.size(), ms_since(t0),
+               views_.loaded_from_cache() ? " (cache)" : "");
+    return {};
+  }
+
+  Result<Recognition> do_recognise(const Frame& frame) override {
+    if (!frame.cloud) return make_error("frame from " + frame.origin + " has no cloud");
+    Recognition out;
+    auto t = Clock::now();
+    auto stage = [&](const char* name) {
+      out.stage_ms.emplace_back(name, ms_since(t));
+      t = Clock::now();
+    };
+
+    const Cloud::Ptr cloud = pp::to_robot_frame(*frame.cloud, frame.camera.T_robot_camera);
+    const Eigen::Vector3d camera = frame.camera.T_robot_camera.translation();
+    const pp::Indices area = crop_ ? pp::crop(*cloud, pp::work_area(cell_, 0.05, max_height_))
+                                   : pp::finite_points(*cloud);
+    stage("preprocess");
+
+    const pp::Plane plane = table_plane(*cloud, area, camera);
+    const pp::Indices above = pp::above_plane(*cloud, area, plane, min_height_, max_height_);
+    stage("plane");
+
+    const pp::Clusters clusters = pp::cluster(*cloud, above, cluster_);
+    stage("cluster");
+
+    TableFrame table;
+    table.up = plane.coefficients.head<3>();
+    table.offset = plane.coefficients[3];
+    table.camera = camera;
+    std::vector<Candidate> found;
+    for (const auto& c : clusters) {
+      if (context().stopping()) break;
+      auto parts = classify(*cloud, c, table);
+      for (auto& part : parts) found.push_back(std::move(part));
+    }
+    stage("classify");
+
+    int id = 1;
+    for (const auto& c : found) {
+      SceneObject o = describe(*cloud, c, table);
+      o.id = id++;
+      out.objects.push_back(std::move(o));
+    }
+    stage("pose");
+    return out;
+  }
+
+ private:
+  // The RANSAC table plane; the cell's table top when none is found (or the one
+  // found lies too far from it), so that a lone object still has a floor.
+  pp::Plane table_plane(const Cloud& cloud, const pp::Indices& area,
+                        const Eigen::Vector3d& camera) const {
+    pp::Plane fallback;
+    fallback.coefficients = Eigen::Vector4d(0, 0, 1, -cell_.table_min.z());
+    auto fitted = pp::fit_plane(cloud, area, plane_);
+    if (!fitted) {
+      log().debug("table plane: {}; using the cell's table", fitted.message());
+      return fallback;
+    }
+    pp::Plane plane = *fitted;
+    if (plane.signed_distance(camera) < 0) plane.coefficients = -plane.coefficients;
+    if (plane_.max_tilt_deg > 0 && plane_max_offset_ > 0) {
+      const Eigen::Vector3d centre = 0.5 * (cell_.table_min + cell_.table_max);
+      if (std::abs(plane.signed_distance(centre)) > plane_max_offset_) {
+        log().debug("fitted plane lies off the cell's table; using the table");
+        return fallback;
+      }
+    }
+    return plane;
+  }
+
+  Candidate match(const Cloud& cloud, const pp::Indices& indices, const TableFrame& table) const {
+    Candidate c;
+    c.indices = indices;
+    const Cloud::Ptr pts = pp::extract(cloud, indices);
+    c.measurement = measure(*pts, table, measure_);
+    const auto nearest = views_.nearest(c.measurement, 1);
+    if (!nearest.empty())
+      c.match = nearest.front();
+    else
+      c.match.distance = std::numeric_limits<double>::infinity();
+    return c;
+  }
+
+  // One cluster -> one or more candidates. A cluster that matches no view is tried
+  // as k = 2..max_split touching objects (k-means on the table plane); the smallest
+  // k whose parts all match wins, else it stays one unknown object.
+  std::vector<Candidate> classify(const Cloud& cloud, const pp::Indices& indices,
+                                  const TableFrame& table) const {
+    Candidate whole = match(cloud, indices, table);
+    if (whole.match.distance <= max_distance_ || max_split_ < 2) return {std::move(whole)};
+    std::vector<Eigen::Vector2d> xy;
+    xy.reserve(indices.size());
+    const Eigen::Vector3d up = table.up.normalized();
+    const Eigen::Vector3d a = up.unitOrthogonal(), b = up.cross(a);
+    for (int i : indices) {
+      const Eigen::Vector3d p = cloud[i].getVector3fMap().cast<double>();
+      xy.emplace_back(a.dot(p), b.dot(p));
+    }
+    for (int k = 2; k <= max_split_; ++k) {
+      if (static_cast<int>(indices.size()) < k * cluster_.min_size) break;
+      const std::vector<int> label = kmeans(xy, k);
+      std::vector<pp::Indices> parts(static_cast<std::size_t>(k));
+      for (std::size_t i = 0; i < indices.size(); ++i) parts[label[i]].push_back(indices[i]);
+      std::vector<Candidate> result;
+      bool all = true;
+      for (const auto& part : parts) {
+        if (static_cast<int>(part.size()) < cluster_.min_size) {
+          all = false;
+          break;
+        }
+        Candidate c = match(cloud, part, table);
+        if (c.match.distance > max_distance_) {
+          all = false;
+          break;
+        }
+        result.push_back(std::move(c));
+      }
+      if (all) return result;
+    }
+    return {std::move(whole)};
+  }
+
+  // Deterministic k-means: farthest-point seeds, ten Lloyd rounds.
+  static std::vector<int> kmeans(const std::vector<Eigen::Vector2d>& xy, int k) {
+    std::vector<Eigen::Vector2d> centres{xy.front()};
+    while (static_cast<int>(centres.size()) < k) {
+      double best = -1;
+      std::size_t arg = 0;
+      for (std::size_t i = 0; i < xy.size(); ++i) {
+        double d = std::numeric_limits<double>::infinity();
+        for (const auto& c : centres) d = std::min(d, (xy[i] - c).squaredNorm());
+        if (d > best) best = d, arg = i;
+      }
+      centres.push_back(xy[arg]);
+    }
+    std::vector<int> label(xy.size(), 0);
+    for (int round = 0; round < 10; ++round) {
+      for (std::size_t i = 0; i < xy.size(); ++i) {
+        double best = std::numeric_limits<double>::infinity();
+        for (int c = 0; c < k; ++c) {
+          const double d = (xy[i] - centres[c]).squaredNorm();
+          if (d < best) best = d, label[i] = c;
+        }
+      }
+      std::vector<Eigen::Vector2d> sum(static_cast<std::size_t>(k), Eigen::Vector2d::Zero());
+      std::vector<int> n(static_cast<std::size_t>(k), 0);
+      for (std::size_t i = 0; i < xy.size(); ++i) sum[label[i]] += xy[i], ++n[label[i]];
+      for (int c = 0; c < k; ++c)
+        if (n[c]) centres[c] = sum[c] / n[c];
+    }
+    return label;
+  }
+
+  SceneObject describe(const Cloud& cloud, const Candidate& c, const TableFrame& table) const {
+    SceneObject o;
+    const pp::ColourEstimate colour = pp::measure_colour(cloud, c.indices);
+    o.colour = colour.word;
+    const Measurement& m = c.measurement;
+    auto unknown = [&] {
+      o.category = "unknown";
+      o.name = "unknown";
+      o.extents = Eigen::Vector3d(m.major, m.minor, m.height);
+      o.pose.translation() =
+          m.from_frame(Eigen::Vector3d(m.centroid.x(), m.centroid.y(), 0.5 * m.height), table);
+      o.confidence = 0.0;
+      return o;
+    };
+    if (!c.match.view || c.match.distance > max_distance_) return unknown();
+    const View& v = *c.match.view;
+    const auto& model = views_.model(v.model);
+    log().debug(
+        "cluster of {} points: height {:.3f} major {:.3f} minor {:.3f} -> {} view "
+        "height {:.3f} major {:.3f} minor {:.3f} scale {:.2f}, distance {:.3f}",
+        c.indices.size(), m.height, m.major, m.minor, model.id, v.measurement.height,
+        v.measurement.major, v.measurement.minor, v.scale, c.match.distance);
+    // Scale: the view's, refined by the measured sizes' geometric mean ratio.
+    const auto& vm = v.measurement;
+    double log_ratio = 0;
+    int n = 0;
+    for (auto [measured, viewed] : {std::pair{m.height, vm.height}, std::pair{m.major, vm.major},
+                                    std::pair{m.minor, vm.minor}})
+      if (measured > 0 && viewed > 0) log_ratio += std::log(measured / viewed), ++n;
+    const double s = std::clamp(n ? std::exp(log_ratio / n) : v.scale, min_scale_, max_scale_);
+
+    const Eigen::Vector3d f(m.centroid.x() + s * v.centre_offset.x(),
+                            m.centroid.y() + s * v.centre_offset.y(), s * v.centre_offset.z());
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = m.axes * v.R_frame_model;
+    // The model frame's origin: the box centre minus its scaled offset in the model frame.
+    pose.translation() = m.from_frame(f, table) - pose.linear() * (s * model.box_centre);
+
+    const bool refine = icp_mode_ == "all" || (icp_mode_ == "asymmetric" && !model.symmetric);
+    if (refine) {
+      double inliers = 0;
+      pose = refine_pose(cloud, c.indices, v.model, pose, s, model.symmetric, inliers);
+      // Verification: the model must explain most of the cluster once aligned.
+      o.extra["icp_inliers"] = std::to_string(inliers);
+      if (inliers < icp_min_inliers_) return unknown();
+    }
+
+    o.category = model.category;
+    o.name = model.name;
+    o.shape = model.shape;
+    o.model = model.id;
+    o.extents = s * model.extents;
+    o.size_class = model.size_class_of(o.extents.maxCoeff());
+    o.pose.linear() = pose.linear();
+    o.pose.translation() = pose * (s * model.box_centre);
+    o.confidence = std::clamp(1.0 - c.match.distance / max_distance_, 0.0, 1.0);
+    o.extra["match_distance"] = std::to_string(c.match.distance);
+    return o;
+  }
+
+  // ICP of the cluster (scaled back to model size) onto the model; symmetric
+  // models keep their rotation (about their axis it is not observable).
+  Eigen::Isometry3d refine_pose(const Cloud& cloud, const pp::Indices& indices, int model,
+                                const Eigen::Isometry3d& pose, double s, bool symmetric,
+                                double& inliers) const {
+    const Eigen::Isometry3d inv = pose.inverse();
+    Cloud source;
+    const std::size_t step = std::max<std::size_t>(1, indices.size() / 400);
+    for (std::size_t i = 0; i < indices.size(); i += step) {
+      auto p = cloud[indices[i]];
+      p.getVector3fMap() = ((inv * p.getVector3fMap().cast<double>()) / s).cast<float>();
+      source.push_back(p);
+    }
+    IcpOptions options = icp_;
+    options.max_distance = icp_.max_distance / s;
+    options.rotate = !symmetric;
+    const IcpResult r = views_.aligner(model).align(source, options);
+    inliers = r.inlier_fraction;
+    if (r.inlier_fraction < 0.5) return pose;
+    // p_robot = pose * (s * q_init), q_model = D * q_init  =>  pose' = pose * S * D^-1 * S^-1.
+    const Eigen::Isometry3d d = r.transform.inverse();
+    Eigen::Isometry3d out = pose;
+    out.linear() = pose.linear() * d.linear();
+    out.translation() = pose.translation() + pose.linear() * (s * d.translation());
+    return out;
+  }
+
+  pp::PlaneOptions plane_;
+  pp::ClusterOptions cluster_;
+  MeasureOptions measure_;
+  IcpOptions icp_;
+  std::string icp_mode_;
+  CellGeometry cell_;
+  ViewLibrary views_;
+  bool crop_ = true;
+  double plane_max_offset_ = 0.05, max_height_ = 0.3, min_height_ = 0.006;
+  double icp_min_inliers_ = 0.6;
+  double max_distance_ = 2.5, min_scale_ = 0.8, max_scale_ = 1.2;
+  int max_split_ = 4;
+};
+
+}  // namespace sortcell::global
+
+SORTCELL_PLUGIN(sortcell::global::GlobalRecogniser, sortcell::Recogniser, "global", "1.0.0",
+                "segments the table, then names each cluster by global shape, colour and size");

@@ -1,0 +1,39 @@
+// Point-to-point ICP of a small cluster onto a model cloud whose k-d tree is
+// built once per model (PCL's ICP would rebuild a tree per call).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+
+#include "sortcell/types.hpp"
+
+namespace sortcell::global {
+
+struct IcpOptions {
+  int iterations = 15;
+  double max_distance = 0.01;  // correspondences farther apart are ignored (m)
+  bool rotate = true;          // false: translation only (symmetric models)
+};
+
+struct IcpResult {
+  Eigen::Isometry3d transform = Eigen::Isometry3d::Identity();  // source -> model
+  double rms = 0.0;                                             // of the inlier correspondences (m)
+  double inlier_fraction = 0.0;
+};
+
+class ModelAligner {
+ public:
+  explicit ModelAligner(Cloud::ConstPtr model);
+  ~ModelAligner();
+  ModelAligner(ModelAligner&&) noexcept;
+  ModelAligner& operator=(ModelAligner&&) noexcept;
+
+  // Aligns `source` (already roughly in the model frame) to the model.
+  IcpResult align(const Cloud& source, const IcpOptions& options) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sortcell::global

@@ -1,0 +1,15 @@
+sortcell_add_contract_test(global_contract PLUGIN sortcell_plugin_global
+  SOURCES test_contract.cpp
+  LIBRARIES sortcell::scene)
+sortcell_target_defaults(global_contract)
+
+add_executable(global_milk_test test_milk.cpp)
+target_link_libraries(global_milk_test PRIVATE sortcell::conformance sortcell::scene)
+add_dependencies(global_milk_test sortcell_plugin_global)
+target_compile_definitions(global_milk_test PRIVATE
+  SORTCELL_TEST_PLUGIN="$<TARGET_FILE:sortcell_plugin_global>"
+  SORTCELL_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data"
+  SORTCELL_CONFIGS="${CMAKE_SOURCE_DIR}/configs")
+sortcell_target_defaults(global_milk_test)
+add_test(NAME global_milk_test COMMAND global_milk_test)
+set_tests_properties(global_milk_test PROPERTIES LABELS "contract")
