@@ -47,7 +47,8 @@ int write_one(const scene::WorldSpec& spec, const render::PlacementOptions& plac
 }
 
 int run(const SynthOptions& opt) {
-  const int modes = (opt.objects ? 1 : 0) + (opt.dataset.empty() ? 0 : 1) + (opt.world.empty() ? 0 : 1);
+  const int modes =
+      (opt.objects ? 1 : 0) + (opt.dataset.empty() ? 0 : 1) + (opt.world.empty() ? 0 : 1);
   if (modes > 1) return user_error("synth: give one of --objects, --dataset and --world");
   CellGeometry cell = render::default_cell();
   if (!opt.config.empty()) {

@@ -25,8 +25,9 @@ class SyntheticSource final : public SceneSource {
 
  protected:
   Status on_configure(const Context& ctx, const Params& p) override {
-    auto catalogue = !p.get_path("assets").empty() ? render::ModelCatalogue::open(p.get_path("assets"))
-                                     : render::ModelCatalogue::open_default();
+    auto catalogue = !p.get_path("assets").empty()
+                         ? render::ModelCatalogue::open(p.get_path("assets"))
+                         : render::ModelCatalogue::open_default();
     if (!catalogue) return catalogue.error();
     catalogue_ = *catalogue;
     cell_ = render::complete_cell(ctx.cell ? *ctx.cell : render::default_cell());
@@ -43,13 +44,14 @@ class SyntheticSource final : public SceneSource {
     destinations_.clear();
     if (!ctx.world) {
       if (p.get_path("world").empty()) {
-        return make_error("synthetic: the cell has no simulated world; give the parameter "
-                          "`world: SPEC.yaml` to render a world of the source's own");
+        return make_error(
+            "synthetic: the cell has no simulated world; give the parameter "
+            "`world: SPEC.yaml` to render a world of the source's own");
       }
       auto spec = scene::read_world_spec(p.get_path("world"));
       if (!spec) return spec.error();
-      auto objects = render::place_objects(*spec, cell_, spec->seed.value_or(seed_), **catalogue,
-                                           {});
+      auto objects =
+          render::place_objects(*spec, cell_, spec->seed.value_or(seed_), **catalogue, {});
       if (!objects) return objects.error();
       auto destinations = scene::place_destinations(*spec, cell_);
       if (!destinations) return destinations.error();
@@ -73,9 +75,10 @@ class SyntheticSource final : public SceneSource {
     frame.cloud = render::render(*instances, camera_, options_).cloud;
     frame.camera = camera_;
     frame.stamp = context().clock ? context().clock->now() : 0.0;
-    frame.origin = "synthetic frame " + std::to_string(frames_) +
-                   (world ? " of the simulated world (revision " + std::to_string(world->revision()) + ")"
-                          : std::string(" of its own world spec"));
+    frame.origin =
+        "synthetic frame " + std::to_string(frames_) +
+        (world ? " of the simulated world (revision " + std::to_string(world->revision()) + ")"
+               : std::string(" of its own world spec"));
     ++frames_;
     return frame;
   }

@@ -36,19 +36,20 @@ struct YcbEntry {
   const char* shape;
 };
 constexpr YcbEntry kYcb[] = {
-    {"013_apple", "apple", "red", "sphere"},         {"011_banana", "banana", "yellow", "elongated"},
-    {"014_lemon", "lemon", "yellow", "ellipsoid"},   {"017_orange", "orange", "orange", "sphere"},
-    {"015_peach", "peach", "orange", "sphere"},      {"016_pear", "pear", "green", "pear"},
-    {"018_plum", "plum", "purple", "sphere"},        {"012_strawberry", "strawberry", "red", "cone"}};
+    {"013_apple", "apple", "red", "sphere"},       {"011_banana", "banana", "yellow", "elongated"},
+    {"014_lemon", "lemon", "yellow", "ellipsoid"}, {"017_orange", "orange", "orange", "sphere"},
+    {"015_peach", "peach", "orange", "sphere"},    {"016_pear", "pear", "green", "pear"},
+    {"018_plum", "plum", "purple", "sphere"},      {"012_strawberry", "strawberry", "red", "cone"}};
 
 struct DistractorEntry {
   const char* kind;
   const char* colour;
   const char* shape;
 };
-constexpr DistractorEntry kDistractors[] = {
-    {"box", "blue", "box"}, {"can", "red", "cylinder"}, {"disc", "yellow", "cylinder"},
-    {"mug", "white", "mug"}};
+constexpr DistractorEntry kDistractors[] = {{"box", "blue", "box"},
+                                            {"can", "red", "cylinder"},
+                                            {"disc", "yellow", "cylinder"},
+                                            {"mug", "white", "mug"}};
 
 // Vertex colours with a little deterministic variation (an untextured scan).
 void paint(Mesh& mesh, const Eigen::Vector3f& colour) {
@@ -209,8 +210,8 @@ std::shared_ptr<const Mesh> ModelCatalogue::container(const std::string& name) c
   std::lock_guard lock(mutex_);
   auto& mesh = painted_["container/" + name];
   if (!mesh) {
-    const Eigen::Vector3f colour = name == "box"   ? Eigen::Vector3f(0.62f, 0.48f, 0.30f)
-                                   : name == "bin" ? Eigen::Vector3f(0.30f, 0.35f, 0.40f)
+    const Eigen::Vector3f colour = name == "box"    ? Eigen::Vector3f(0.62f, 0.48f, 0.30f)
+                                   : name == "bin"  ? Eigen::Vector3f(0.30f, 0.35f, 0.40f)
                                    : name == "tray" ? Eigen::Vector3f(0.25f, 0.25f, 0.28f)
                                                     : Eigen::Vector3f(0.55f, 0.38f, 0.20f);
     mesh = std::make_shared<Mesh>(make_open_box(container_size(name), 0.008f, colour));

@@ -84,7 +84,9 @@ Image downscale(const Image& image, int max_side) {
         for (int dy = 0; dy < factor; ++dy) {
           for (int dx = 0; dx < factor; ++dx) {
             sum += image.rgb[((static_cast<std::size_t>(y) * factor + dy) * image.width +
-                              x * factor + dx) * 3 + c];
+                              x * factor + dx) *
+                                 3 +
+                             c];
           }
         }
         out.rgb[(static_cast<std::size_t>(y) * out.width + x) * 3 + c] =
@@ -139,7 +141,8 @@ void Mesh::bake_vertex_colours() {
     return;
   }
   colours.resize(positions.size());
-  for (std::size_t i = 0; i < positions.size(); ++i) colours[i] = texture->sample(uv[i].x(), uv[i].y());
+  for (std::size_t i = 0; i < positions.size(); ++i)
+    colours[i] = texture->sample(uv[i].x(), uv[i].y());
 }
 
 namespace {
@@ -158,10 +161,9 @@ struct PlyElement {
 
 int type_size(const std::string& t) {
   static const std::map<std::string, int> sizes = {
-      {"char", 1},   {"int8", 1},   {"uchar", 1},   {"uint8", 1},  {"short", 2},
-      {"int16", 2},  {"ushort", 2}, {"uint16", 2},  {"int", 4},    {"int32", 4},
-      {"uint", 4},   {"uint32", 4}, {"float", 4},   {"float32", 4}, {"double", 8},
-      {"float64", 8}};
+      {"char", 1},   {"int8", 1},    {"uchar", 1},  {"uint8", 1},  {"short", 2}, {"int16", 2},
+      {"ushort", 2}, {"uint16", 2},  {"int", 4},    {"int32", 4},  {"uint", 4},  {"uint32", 4},
+      {"float", 4},  {"float32", 4}, {"double", 8}, {"float64", 8}};
   auto it = sizes.find(t);
   return it == sizes.end() ? 0 : it->second;
 }
@@ -225,8 +227,9 @@ Result<Mesh> read_ply(const fs::path& file) {
       if (format == "binary_little_endian") {
         binary = true;
       } else if (format != "ascii") {
-        return file_error(file, line_no, "unsupported PLY format '" + format +
-                                             "' (expected ascii or binary_little_endian)");
+        return file_error(
+            file, line_no,
+            "unsupported PLY format '" + format + "' (expected ascii or binary_little_endian)");
       }
     } else if (key == "element") {
       PlyElement e;
@@ -276,15 +279,18 @@ Result<Mesh> read_ply(const fs::path& file) {
       for (std::size_t k = 0; k < e.count; ++k) {
         for (std::size_t i = 0; i < e.properties.size(); ++i) {
           if (!e.properties[i].count_type.empty() || !body.read(e.properties[i].type, v[i])) {
-            return file_error(file, 0, "vertex " + std::to_string(k) + " of " +
-                                           std::to_string(e.count) + " is truncated or malformed");
+            return file_error(file, 0,
+                              "vertex " + std::to_string(k) + " of " + std::to_string(e.count) +
+                                  " is truncated or malformed");
           }
         }
         auto at = [&](const char* n) { return static_cast<float>(v[index[n]]); };
         mesh.positions.emplace_back(at("x"), at("y"), at("z"));
-        if (normals) mesh.normals.emplace_back(Eigen::Vector3f(at("nx"), at("ny"), at("nz")).normalized());
+        if (normals)
+          mesh.normals.emplace_back(Eigen::Vector3f(at("nx"), at("ny"), at("nz")).normalized());
         if (su && tv) mesh.uv.emplace_back(at(su), at(tv));
-        if (colours) mesh.colours.emplace_back(at("red") / 255, at("green") / 255, at("blue") / 255);
+        if (colours)
+          mesh.colours.emplace_back(at("red") / 255, at("green") / 255, at("blue") / 255);
       }
     } else {
       for (std::size_t k = 0; k < e.count; ++k) {
@@ -299,7 +305,8 @@ Result<Mesh> read_ply(const fs::path& file) {
           }
           double n = 0;
           if (!body.read(p.count_type, n) || n < 0 || n > 1000) {
-            return file_error(file, 0, e.name + " " + std::to_string(k) + " is truncated or malformed");
+            return file_error(file, 0,
+                              e.name + " " + std::to_string(k) + " is truncated or malformed");
           }
           for (int i = 0; i < static_cast<int>(n); ++i) {
             if (!body.read(p.type, value)) {
@@ -319,7 +326,8 @@ Result<Mesh> read_ply(const fs::path& file) {
   const int nv = static_cast<int>(mesh.positions.size());
   for (const auto& f : mesh.faces) {
     if (f.minCoeff() < 0 || f.maxCoeff() >= nv) {
-      return file_error(file, 0, "a face refers to a vertex index outside 0.." + std::to_string(nv - 1));
+      return file_error(file, 0,
+                        "a face refers to a vertex index outside 0.." + std::to_string(nv - 1));
     }
   }
   if (mesh.faces.empty()) return file_error(file, 0, "mesh has no faces");

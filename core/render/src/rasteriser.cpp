@@ -110,7 +110,7 @@ std::vector<bool> seam_faces(const Mesh& mesh) {
 struct Prepared {
   std::vector<Eigen::Vector3f> cam;  // vertices in the camera frame
   std::vector<bool> seam;
-  Eigen::Matrix3f rotation;          // model -> robot, for normals
+  Eigen::Matrix3f rotation;  // model -> robot, for normals
 };
 
 void rasterise(const Prepared& p, const Mesh& mesh, int instance, const CameraIntrinsics& k,
@@ -217,8 +217,8 @@ Rendering render(const std::vector<Instance>& scene, const Camera& camera,
                               static_cast<float>((v - k.cy) / k.fy), 1.0f);
     if (normal.dot(robot_from_camera * ray) > 0) normal = -normal;
     const float lambert = std::max(0.0f, normal.dot(light));
-    colour[i] = albedo * static_cast<float>(options.lighting.ambient +
-                                            options.lighting.diffuse * lambert);
+    colour[i] =
+        albedo * static_cast<float>(options.lighting.ambient + options.lighting.diffuse * lambert);
   }
 
   Rendering out;
@@ -246,8 +246,10 @@ Rendering render(const std::vector<Instance>& scene, const Camera& camera,
         // the random stream of the next.
         const double ju = rng.normal(), jv = rng.normal(), jz = rng.normal(), drop = rng.uniform();
         const double jc[3] = {rng.normal(), rng.normal(), rng.normal()};
-        const int su = std::clamp(u + static_cast<int>(std::lround(ju * nm.lateral_sigma)), 0, w - 1);
-        const int sv = std::clamp(v + static_cast<int>(std::lround(jv * nm.lateral_sigma)), 0, h - 1);
+        const int su =
+            std::clamp(u + static_cast<int>(std::lround(ju * nm.lateral_sigma)), 0, w - 1);
+        const int sv =
+            std::clamp(v + static_cast<int>(std::lround(jv * nm.lateral_sigma)), 0, h - 1);
         src = static_cast<std::size_t>(sv) * w + su;
         double z = frags[src].z;
         bool valid = std::isfinite(z);

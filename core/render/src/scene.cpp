@@ -89,7 +89,7 @@ struct Candidate {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   double scale = 1.0;
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // footprint centre
-  double radius = 0.0;                                 // footprint radius
+  double radius = 0.0;                               // footprint radius
 };
 
 // Rotation and scale drawn for an object; the footprint in the rotated frame.
@@ -127,7 +127,8 @@ void settle(Candidate& c, const Eigen::Vector2d& xy, const std::vector<Eigen::Ve
   c.pose.translation().z() = lift;
 }
 
-void imprint(const Candidate& c, const std::vector<Eigen::Vector3f>& samples, HeightField& heights) {
+void imprint(const Candidate& c, const std::vector<Eigen::Vector3f>& samples,
+             HeightField& heights) {
   for (const auto& s : samples) {
     const Eigen::Vector3d p = c.pose * (c.scale * s.cast<double>());
     heights.raise(p.x(), p.y(), p.z());
@@ -188,8 +189,8 @@ Result<std::vector<WorldObject>> place_objects(const scene::WorldSpec& spec,
     auto mesh = catalogue.mesh(*model, entry.colour);
     if (!mesh) return make_error(where(spec, entry.line) + mesh.message());
     if (!entry.size.empty() && entry.size != "big" && entry.size != "small") {
-      return make_error(where(spec, entry.line) + "size must be big or small, not '" +
-                        entry.size + "'");
+      return make_error(where(spec, entry.line) + "size must be big or small, not '" + entry.size +
+                        "'");
     }
     for (int k = 0; k < (entry.pose ? 1 : entry.count); ++k) {
       WorldObject o;
@@ -207,7 +208,8 @@ Result<std::vector<WorldObject>> place_objects(const scene::WorldSpec& spec,
         c.scale = o.scale;
         imprint(c, samples.back(), heights);
         Eigen::AlignedBox2d box;
-        for (const auto& s : samples.back()) box.extend((o.pose * (o.scale * s.cast<double>())).head<2>());
+        for (const auto& s : samples.back())
+          box.extend((o.pose * (o.scale * s.cast<double>())).head<2>());
         placed.push_back({box.center(), 0.5 * box.sizes().norm(), -1});
       } else {
         pending.push_back(out.size());
@@ -221,7 +223,8 @@ Result<std::vector<WorldObject>> place_objects(const scene::WorldSpec& spec,
   for (std::size_t idx : pending) {
     WorldObject& o = out[idx];
     const auto& s = samples[idx];
-    if (options.size_jitter > 0) o.scale *= 1.0 + rng.uniform(-options.size_jitter, options.size_jitter);
+    if (options.size_jitter > 0)
+      o.scale *= 1.0 + rng.uniform(-options.size_jitter, options.size_jitter);
     bool done = false;
     if (options.piles && left_in_pile == 0) {
       ++pile;
@@ -250,7 +253,8 @@ Result<std::vector<WorldObject>> place_objects(const scene::WorldSpec& spec,
         }
         if (!clear) continue;
       } else {
-        xy = Eigen::Vector2d(rng.uniform(lo.x() + r, hi.x() - r), rng.uniform(lo.y() + r, hi.y() - r));
+        xy = Eigen::Vector2d(rng.uniform(lo.x() + r, hi.x() - r),
+                             rng.uniform(lo.y() + r, hi.y() - r));
         bool clear = true;
         for (const auto& p : placed) {
           if ((p.xy - xy).norm() < p.radius + r + options.gap) clear = false;
@@ -264,9 +268,9 @@ Result<std::vector<WorldObject>> place_objects(const scene::WorldSpec& spec,
       done = true;
     }
     if (!done) {
-      return make_error(where(spec, 0) + "no room on the table for object " +
-                        std::to_string(o.id) + " (" + o.name + ") after 2000 tries: " +
-                        std::to_string(out.size()) + " objects do not fit apart");
+      return make_error(where(spec, 0) + "no room on the table for object " + std::to_string(o.id) +
+                        " (" + o.name + ") after 2000 tries: " + std::to_string(out.size()) +
+                        " objects do not fit apart");
     }
     if (options.piles) --left_in_pile;
   }
@@ -279,7 +283,8 @@ scene::WorldSpec random_fruit_spec(int count, std::uint64_t seed, const ModelCat
   scene::WorldSpec spec = scene::default_world_spec();
   spec.seed = seed;
   for (int i = 0; i < count; ++i) {
-    const ModelInfo& info = *catalogue.info(fruit[rng.integer(0, static_cast<int>(fruit.size()) - 1)]);
+    const ModelInfo& info =
+        *catalogue.info(fruit[rng.integer(0, static_cast<int>(fruit.size()) - 1)]);
     spec.objects.push_back(object_spec(info, info.colour));
   }
   return spec;
@@ -298,15 +303,17 @@ Result<scene::WorldSpec> dataset_spec(const std::string& set, std::uint64_t seed
   // Red and green apples mixed, whatever else was drawn.
   for (const char* model : {"013_apple", "013_apple_green"}) {
     const ModelInfo& info = *catalogue.info(model);
-    spec.objects.insert(spec.objects.begin() + rng.integer(0, static_cast<int>(spec.objects.size())),
-                        object_spec(info, info.colour));
+    spec.objects.insert(
+        spec.objects.begin() + rng.integer(0, static_cast<int>(spec.objects.size())),
+        object_spec(info, info.colour));
   }
   // Distractors, some in fruit-like colours.
   static const char* colours[] = {"red", "orange", "yellow", "green", "blue", "white", "brown"};
   const auto kinds = catalogue.distractors();
   const int distractors = rng.integer(2, 4);
   for (int i = 0; i < distractors; ++i) {
-    const ModelInfo& info = *catalogue.info(kinds[rng.integer(0, static_cast<int>(kinds.size()) - 1)]);
+    const ModelInfo& info =
+        *catalogue.info(kinds[rng.integer(0, static_cast<int>(kinds.size()) - 1)]);
     spec.objects.push_back(object_spec(info, colours[rng.integer(0, 6)]));
   }
   return spec;
@@ -434,8 +441,7 @@ Status write_scene(const fs::path& dir, const SyntheticScene& scene) {
 Result<std::vector<ModelView>> render_model_views(const ModelCatalogue& catalogue,
                                                   const std::string& model,
                                                   const std::string& colour, double scale,
-                                                  int count, double distance,
-                                                  double elevation_deg,
+                                                  int count, double distance, double elevation_deg,
                                                   RenderOptions options) {
   auto mesh = catalogue.mesh(model, colour);
   if (!mesh) return mesh.error();

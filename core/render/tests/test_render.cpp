@@ -24,8 +24,8 @@ struct TempDir {
   fs::path path;
   TempDir() {
     std::random_device rd;
-    path = fs::temp_directory_path() / ("sortcell_render_test_" + std::to_string(rd()) + "_" +
-                                        std::to_string(rd()));
+    path = fs::temp_directory_path() /
+           ("sortcell_render_test_" + std::to_string(rd()) + "_" + std::to_string(rd()));
     fs::create_directories(path);
   }
   ~TempDir() {
@@ -275,7 +275,8 @@ TEST_CASE("objects of the easy sets stand apart on the work area") {
       CHECK(std::abs(c.y()) < cell.table_max.y());
       for (std::size_t j = i + 1; j < truth.objects.size(); ++j) {
         const auto& b = truth.objects[j];
-        const double da = 0.5 * a.extents.head<2>().minCoeff(), db = 0.5 * b.extents.head<2>().minCoeff();
+        const double da = 0.5 * a.extents.head<2>().minCoeff(),
+                     db = 0.5 * b.extents.head<2>().minCoeff();
         CHECK((c.head<2>() - b.pose.translation().head<2>()).norm() > da + db);
       }
     }
@@ -307,7 +308,8 @@ TEST_CASE("a rendered checkerboard shows its squares where the camera model puts
   for (int row = 0; row < 6; ++row) {
     for (int col = 0; col < 8; ++col) {
       const Eigen::Vector3d centre =
-          camera_from_robot * (pose * Eigen::Vector3d(-0.12 + 0.03 * (col + 0.5), -0.09 + 0.03 * (row + 0.5), 0));
+          camera_from_robot *
+          (pose * Eigen::Vector3d(-0.12 + 0.03 * (col + 0.5), -0.09 + 0.03 * (row + 0.5), 0));
       const int u = static_cast<int>(std::lround(525.0 * centre.x() / centre.z() + 319.5));
       const int v = static_cast<int>(std::lround(525.0 * centre.y() / centre.z() + 239.5));
       const auto& p = r.cloud->at(u, v);

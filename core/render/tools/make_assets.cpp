@@ -33,8 +33,8 @@ Mesh decimate(const Mesh& in, int triangles) {
   }
   pcl::MeshQuadricDecimationVTK decimation;
   decimation.setInputMesh(mesh);
-  decimation.setTargetReductionFactor(
-      1.0f - static_cast<float>(triangles) / static_cast<float>(in.faces.size()));
+  decimation.setTargetReductionFactor(1.0f - static_cast<float>(triangles) /
+                                                 static_cast<float>(in.faces.size()));
   pcl::PolygonMesh reduced;
   decimation.process(reduced);
 
@@ -58,7 +58,8 @@ Mesh decimate(const Mesh& in, int triangles) {
   }
   for (const auto& poly : reduced.polygons) {
     for (std::size_t i = 2; i < poly.vertices.size(); ++i) {
-      out.faces.emplace_back(static_cast<int>(poly.vertices[0]), static_cast<int>(poly.vertices[i - 1]),
+      out.faces.emplace_back(static_cast<int>(poly.vertices[0]),
+                             static_cast<int>(poly.vertices[i - 1]),
                              static_cast<int>(poly.vertices[i]));
     }
   }
@@ -69,7 +70,8 @@ Mesh decimate(const Mesh& in, int triangles) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::cerr << "usage: sortcell_make_assets SRC_DIR OUT_DIR [TRIANGLES=1500] [TEXTURE_SIDE=512]\n";
+    std::cerr
+        << "usage: sortcell_make_assets SRC_DIR OUT_DIR [TRIANGLES=1500] [TEXTURE_SIDE=512]\n";
     return 1;
   }
   const fs::path src = argv[1], out = argv[2];
@@ -112,8 +114,8 @@ int main(int argc, char** argv) {
     }
     const auto box = reduced.bounds();
     std::printf("%s: %zu -> %zu triangles, %zu vertices, box %.4f x %.4f x %.4f m\n", id.c_str(),
-                mesh->faces.size(), reduced.faces.size(), reduced.positions.size(),
-                box.sizes().x(), box.sizes().y(), box.sizes().z());
+                mesh->faces.size(), reduced.faces.size(), reduced.positions.size(), box.sizes().x(),
+                box.sizes().y(), box.sizes().z());
     ++made;
   }
   if (made == 0) {

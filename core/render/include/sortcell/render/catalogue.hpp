@@ -7,6 +7,7 @@
 // distractor_can, distractor_disc, distractor_mug (painted in the object's colour word).
 #pragma once
 
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -14,8 +15,6 @@
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "sortcell/render/mesh.hpp"
 #include "sortcell/result.hpp"
@@ -41,7 +40,8 @@ class ModelCatalogue {
  public:
   // Loads `<assets_dir>/ycb/<id>/{mesh.ply, texture.png}`; a missing or broken file is an
   // error naming it.
-  static Result<std::shared_ptr<const ModelCatalogue>> open(const std::filesystem::path& assets_dir);
+  static Result<std::shared_ptr<const ModelCatalogue>> open(
+      const std::filesystem::path& assets_dir);
   // The bundled assets: $SORTCELL_ASSETS, else the source tree's or the install's configs/assets.
   static std::filesystem::path default_assets_dir();
   // open(default_assets_dir()), opened once per process.

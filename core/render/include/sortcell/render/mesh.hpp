@@ -1,13 +1,12 @@
 // Triangle meshes with optional texture, the renderer's input.
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "sortcell/result.hpp"
 

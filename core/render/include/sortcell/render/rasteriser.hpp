@@ -3,11 +3,10 @@
 // z forward), NaN where there is no return.
 #pragma once
 
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "sortcell/render/mesh.hpp"
 #include "sortcell/types.hpp"
@@ -25,7 +24,7 @@ struct Instance {
 // The sensor model (DESIGN.md, shared/data/README.md: Kinect v1). All lengths in metres.
 struct NoiseModel {
   bool enabled = true;
-  double axial_a = 0.0012;   // sigma_z = axial_a + axial_b (z - axial_z0)^2
+  double axial_a = 0.0012;  // sigma_z = axial_a + axial_b (z - axial_z0)^2
   double axial_b = 0.0019;
   double axial_z0 = 0.4;
   double baseline = 0.075;        // depth from disparity: z = f b / d
@@ -52,9 +51,9 @@ struct RenderOptions {
 };
 
 struct Rendering {
-  Cloud::Ptr cloud;           // width x height, organised
-  std::vector<int> labels;    // per pixel: Instance::label of the return, -1 where none
-  std::vector<float> depth;   // per pixel: noise-free z (camera frame), +inf where no surface
+  Cloud::Ptr cloud;          // width x height, organised
+  std::vector<int> labels;   // per pixel: Instance::label of the return, -1 where none
+  std::vector<float> depth;  // per pixel: noise-free z (camera frame), +inf where no surface
 };
 
 Rendering render(const std::vector<Instance>& scene, const Camera& camera,
@@ -71,10 +70,10 @@ class Random {
  public:
   explicit Random(std::uint64_t seed);
   std::uint64_t next();
-  double uniform();                    // [0, 1)
+  double uniform();  // [0, 1)
   double uniform(double lo, double hi);
-  int integer(int lo, int hi);         // [lo, hi]
-  double normal();                     // N(0, 1), Box-Muller
+  int integer(int lo, int hi);  // [lo, hi]
+  double normal();              // N(0, 1), Box-Muller
 
  private:
   std::uint64_t state_[4];

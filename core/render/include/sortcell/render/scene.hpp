@@ -20,10 +20,10 @@ namespace sortcell::render {
 
 // How objects without an explicit pose are laid out.
 struct PlacementOptions {
-  bool piles = false;          // false: upright and apart; true: touching, in small piles
-  double gap = 0.015;          // m between footprints when apart
-  double max_tilt_deg = 0.0;   // random tilt about a horizontal axis, up to this
-  double size_jitter = 0.0;    // scale varied uniformly by +- this fraction
+  bool piles = false;         // false: upright and apart; true: touching, in small piles
+  double gap = 0.015;         // m between footprints when apart
+  double max_tilt_deg = 0.0;  // random tilt about a horizontal axis, up to this
+  double size_jitter = 0.0;   // scale varied uniformly by +- this fraction
 };
 
 // The default cell of DESIGN.md ("Default cell geometry"): table, slots, camera at
@@ -69,8 +69,8 @@ SemanticMap truth_map(const std::vector<WorldObject>& objects,
 
 struct SyntheticScene {
   Camera camera;
-  Cloud::Ptr cloud;    // camera frame, organised
-  SemanticMap truth;   // robot frame
+  Cloud::Ptr cloud;   // camera frame, organised
+  SemanticMap truth;  // robot frame
   std::vector<WorldObject> objects;
   std::vector<WorldDestination> destinations;
 };
@@ -94,8 +94,7 @@ struct ModelView {
 Result<std::vector<ModelView>> render_model_views(const ModelCatalogue& catalogue,
                                                   const std::string& model,
                                                   const std::string& colour, double scale,
-                                                  int count, double distance,
-                                                  double elevation_deg,
+                                                  int count, double distance, double elevation_deg,
                                                   RenderOptions options = {});
 
 // The colour image of an organised cloud (black where there is no return).
