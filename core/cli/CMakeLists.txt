@@ -1,5 +1,7 @@
 add_executable(sortcell
   main.cpp
+  cmd_listen.cpp
+  cmd_say.cpp
   cli_support.cpp
   cmd_plugins.cpp
   cmd_config.cpp

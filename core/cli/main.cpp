@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   add_eval_commands_command(app);
   add_recognise_command(app);
   add_eval_command(app);
+  add_listen_command(app);
+  add_say_command(app);
 
   try {
     app.parse(argc, argv);
