@@ -40,7 +40,8 @@ std::vector<std::pair<std::string, std::string>> read_tsv(const fs::path& file) 
 
 std::vector<Item> calvin(const fs::path& dir) {
   // Place tasks put a block somewhere; the rest rotate, lift, open, switch or slide doors.
-  static const std::regex place(R"(^(place_in_.*|push_into_drawer|stack_block|push_\w+_block_(left|right))$)");
+  static const std::regex place(
+      R"(^(place_in_.*|push_into_drawer|stack_block|push_\w+_block_(left|right))$)");
   static const std::regex side(R"(_(left|right)$)");
   std::vector<Item> items;
   for (const auto& [label, text] : read_tsv(dir / "calvin_new_playtable.tsv")) {
@@ -56,7 +57,8 @@ std::vector<Item> language_table(const fs::path& dir) {
   // Every family moves a block somewhere except pointing at one and pulling blocks apart.
   std::vector<Item> items;
   for (const auto& [label, text] : read_tsv(dir / "language_table_instructions_sampled.tsv"))
-    items.push_back({"Language-Table", label, text, label != "point2block" && label != "separate_blocks", {}});
+    items.push_back(
+        {"Language-Table", label, text, label != "point2block" && label != "separate_blocks", {}});
   return items;
 }
 
@@ -92,14 +94,22 @@ std::vector<Item> cliport(const fs::path& dir) {
       for (auto it = begin; it != std::sregex_iterator(); ++it) {
         filled += text.substr(last, static_cast<std::size_t>(it->position()) - last);
         const std::string name = (*it)[1];
-        if (name == "obj" && label.rfind("towers", 0) == 0) filled += colours[v % colours.size()];
-        else if (name == "obj") filled += objects[v % objects.size()];
-        else if (name == "place" || name == "square_color") filled += colours[(v + 1) % colours.size()];
-        else if (name == "loc") filled += label.rfind("towers", 0) == 0 ? "middle of the stand" : "";
-        else if (name == "direction") filled += "left to right";
-        else if (name == "row") filled += "bottom";
-        else if (name == "blocks") filled += "the " + colours[v] + " blocks";
-        else filled += colours[v % colours.size()];
+        if (name == "obj" && label.rfind("towers", 0) == 0)
+          filled += colours[v % colours.size()];
+        else if (name == "obj")
+          filled += objects[v % objects.size()];
+        else if (name == "place" || name == "square_color")
+          filled += colours[(v + 1) % colours.size()];
+        else if (name == "loc")
+          filled += label.rfind("towers", 0) == 0 ? "middle of the stand" : "";
+        else if (name == "direction")
+          filled += "left to right";
+        else if (name == "row")
+          filled += "bottom";
+        else if (name == "blocks")
+          filled += "the " + colours[v] + " blocks";
+        else
+          filled += colours[v % colours.size()];
         last = static_cast<std::size_t>(it->position() + it->length());
       }
       filled += text.substr(last);
@@ -120,9 +130,12 @@ void add_eval_commands_command(CLI::App& root) {
   };
   auto o = std::make_shared<Options>();
   auto* cmd = root.add_subcommand(
-      "eval-commands", "Measure how many corpus place-commands are understood (CLIPort, Language-Table, CALVIN)");
-  cmd->add_option("dir", o->dir, "Folder of the corpora (e.g. ../shared/data/commands)")->required();
-  cmd->add_option("--lexicon", o->lexicon, "Folder of en.yaml and zh.yaml (default: the installed one)");
+      "eval-commands",
+      "Measure how many corpus place-commands are understood (CLIPort, Language-Table, CALVIN)");
+  cmd->add_option("dir", o->dir, "Folder of the corpora (e.g. ../shared/data/commands)")
+      ->required();
+  cmd->add_option("--lexicon", o->lexicon,
+                  "Folder of en.yaml and zh.yaml (default: the installed one)");
   cmd->add_flag("--misses", o->misses, "List every place command that was not understood");
   cmd->add_flag("--json", o->json, "Print the figures as JSON");
   cmd->callback([o] {
@@ -133,8 +146,10 @@ void add_eval_commands_command(CLI::App& root) {
     for (auto* corpus : {&cliport, &language_table, &calvin})
       for (auto& item : (*corpus)(o->dir)) items.push_back(std::move(item));
     if (items.empty())
-      return finish(user_error(o->dir + ": error: no corpus files found (expected calvin_new_playtable.tsv, "
-                               "language_table_instructions_sampled.tsv, cliport_lang_templates.tsv)"));
+      return finish(
+          user_error(o->dir +
+                     ": error: no corpus files found (expected calvin_new_playtable.tsv, "
+                     "language_table_instructions_sampled.tsv, cliport_lang_templates.tsv)"));
 
     struct Tally {
       int place = 0, understood = 0, complete = 0, other = 0, other_complete = 0;
@@ -148,10 +163,13 @@ void add_eval_commands_command(CLI::App& root) {
       if (item.place) {
         ++t.place;
         bool ok = c.intent == Intent::Sort && c.object.name && destination;
-        if (ok && !item.expected_location.empty()) ok = c.destination.location == item.expected_location;
+        if (ok && !item.expected_location.empty())
+          ok = c.destination.location == item.expected_location;
         t.understood += ok;
         t.complete += ok && c.complete;
-        if (!ok) misses.push_back(item.corpus + " " + item.label + ": " + item.text + "  ->  " + understanding::command_to_json(c));
+        if (!ok)
+          misses.push_back(item.corpus + " " + item.label + ": " + item.text + "  ->  " +
+                           understanding::command_to_json(c));
       } else {
         ++t.other;
         t.other_complete += c.complete;
@@ -161,18 +179,22 @@ void add_eval_commands_command(CLI::App& root) {
     if (o->json) {
       nlohmann::json j = nlohmann::json::object();
       for (const auto& [corpus, t] : tallies)
-        j[corpus] = {{"place_commands", t.place}, {"understood", t.understood}, {"complete", t.complete},
-                     {"other_commands", t.other}, {"other_read_as_complete_rule", t.other_complete}};
+        j[corpus] = {{"place_commands", t.place},
+                     {"understood", t.understood},
+                     {"complete", t.complete},
+                     {"other_commands", t.other},
+                     {"other_read_as_complete_rule", t.other_complete}};
       if (o->misses) j["misses"] = misses;
       std::cout << j.dump(2) << '\n';
       return finish(kExitDone);
     }
-    std::printf("%-16s %8s %11s %9s %8s %14s\n", "corpus", "place", "understood", "complete", "other",
-                "other->rule");
+    std::printf("%-16s %8s %11s %9s %8s %14s\n", "corpus", "place", "understood", "complete",
+                "other", "other->rule");
     Tally all;
     for (const auto& [corpus, t] : tallies) {
       std::printf("%-16s %8d %5d %4.1f%% %9d %8d %14d\n", corpus.c_str(), t.place, t.understood,
-                  t.place ? 100.0 * t.understood / t.place : 0.0, t.complete, t.other, t.other_complete);
+                  t.place ? 100.0 * t.understood / t.place : 0.0, t.complete, t.other,
+                  t.other_complete);
       all.place += t.place, all.understood += t.understood, all.complete += t.complete;
       all.other += t.other, all.other_complete += t.other_complete;
     }

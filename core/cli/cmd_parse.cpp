@@ -23,11 +23,14 @@ void add_parse_command(CLI::App& root) {
   cmd->add_flag("--tree", o->tree, "Also print the syntax tree");
   cmd->add_option("--viewpoint", o->viewpoint, "Whose left and right: robot or operator")
       ->check(CLI::IsMember({"robot", "operator"}));
-  cmd->add_option("--lexicon", o->lexicon, "Folder of en.yaml and zh.yaml (default: the installed one)");
-  cmd->add_option("text", o->text, "The command (several words are joined with spaces; none: read stdin)");
+  cmd->add_option("--lexicon", o->lexicon,
+                  "Folder of en.yaml and zh.yaml (default: the installed one)");
+  cmd->add_option("text", o->text,
+                  "The command (several words are joined with spaces; none: read stdin)");
   cmd->callback([o] {
-    auto nlu = understanding::Understanding::load(
-        o->lexicon.empty() ? understanding::default_lexicon_dir() : std::filesystem::path(o->lexicon));
+    auto nlu =
+        understanding::Understanding::load(o->lexicon.empty() ? understanding::default_lexicon_dir()
+                                                              : std::filesystem::path(o->lexicon));
     if (!nlu) return finish(user_error(nlu.error()));
     std::string text;
     if (o->text.empty()) {
@@ -35,8 +38,8 @@ void add_parse_command(CLI::App& root) {
     } else {
       for (const auto& word : o->text) text += (text.empty() ? "" : " ") + word;
     }
-    const auto analysis = nlu->analyse(
-        text, o->lang, understanding::viewpoint_from_string(o->viewpoint));
+    const auto analysis =
+        nlu->analyse(text, o->lang, understanding::viewpoint_from_string(o->viewpoint));
     std::cout << understanding::analysis_to_json(analysis, o->tree) << '\n';
     finish(kExitDone);
   });

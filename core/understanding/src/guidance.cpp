@@ -53,9 +53,8 @@ std::vector<std::string> ordered_locations(std::vector<std::string> locations) {
 }
 
 // Containers of one kind: "two baskets to the left and right", "左边和右边的两个篮子".
-std::string container_phrase(const std::string& name, int count,
-                             std::vector<std::string> locations, const Lexicon& lexicon,
-                             Viewpoint vp) {
+std::string container_phrase(const std::string& name, int count, std::vector<std::string> locations,
+                             const Lexicon& lexicon, Viewpoint vp) {
   std::vector<std::string> spoken;
   for (auto& l : locations) spoken.push_back(swap_side(l, vp));
   spoken = ordered_locations(spoken);
@@ -97,13 +96,15 @@ std::vector<ContainerGroup> group_containers(const SemanticMap& map) {
   return groups;
 }
 
-std::vector<std::string> object_items(const std::vector<ObjectGroup>& groups, const Lexicon& lexicon) {
+std::vector<std::string> object_items(const std::vector<ObjectGroup>& groups,
+                                      const Lexicon& lexicon) {
   std::vector<std::string> items;
   for (const auto& g : groups) items.push_back(group_phrase(g, lexicon));
   return items;
 }
 
-std::vector<std::string> container_items(const SemanticMap& map, const Lexicon& lexicon, Viewpoint vp) {
+std::vector<std::string> container_items(const SemanticMap& map, const Lexicon& lexicon,
+                                         Viewpoint vp) {
   std::vector<std::string> items;
   for (const auto& g : group_containers(map))
     items.push_back(container_phrase(g.name, g.count, g.locations, lexicon, vp));
@@ -124,19 +125,22 @@ int total(const std::vector<ObjectGroup>& groups) {
 }
 
 // "Here are A, B, and C" / "这里有A、B，以及C"
-std::string here_are(const std::vector<std::string>& objects, const std::vector<std::string>& containers,
-                     int object_count, const Lexicon& lexicon) {
+std::string here_are(const std::vector<std::string>& objects,
+                     const std::vector<std::string>& containers, int object_count,
+                     const Lexicon& lexicon) {
   if (zh(lexicon)) {
     // "A、B，以及C": with containers to follow, 以及 is the list's one conjunction.
     std::string objects_text;
     for (std::size_t i = 0; i < objects.size(); ++i)
       objects_text += (i == 0 ? "" : "、") + objects[i];
     if (containers.empty()) return "这里有" + join_list(objects, "zh");
-    return "这里有" + objects_text + (objects.empty() ? "" : "，以及") + join_list(containers, "zh");
+    return "这里有" + objects_text + (objects.empty() ? "" : "，以及") +
+           join_list(containers, "zh");
   }
   std::vector<std::string> all = objects;
   all.insert(all.end(), containers.begin(), containers.end());
-  const bool single = all.size() == 1 && (objects.empty() ? containers.size() == 1 : object_count == 1);
+  const bool single =
+      all.size() == 1 && (objects.empty() ? containers.size() == 1 : object_count == 1);
   return std::string(single ? "Here is " : "Here are ") + join_list(all, "en");
 }
 
@@ -175,7 +179,8 @@ std::string rules_wanted(const GuidanceInput& in) {
 }
 
 std::string not_understood(const GuidanceInput& in) {
-  return std::string(zh(*in.lexicon) ? "抱歉，我没有听懂。" : "Sorry, I did not understand that. ") +
+  return std::string(zh(*in.lexicon) ? "抱歉，我没有听懂。"
+                                     : "Sorry, I did not understand that. ") +
          rules_wanted(in);
 }
 
@@ -224,7 +229,9 @@ std::string object_not_in_scene(const GuidanceInput& in) {
   if (!has_objects(*in.map))
     return zh(lx) ? "这里没有" + what + "，桌上没有需要分拣的东西。"
                   : "There are no " + what + " here; there is nothing on the table to sort.";
-  if (zh(lx)) return "这里没有" + what + "。" + describe_scene(*in.map, lx, in.viewpoint) + please_give_rules(lx);
+  if (zh(lx))
+    return "这里没有" + what + "。" + describe_scene(*in.map, lx, in.viewpoint) +
+           please_give_rules(lx);
   return "There are no " + what + " here. " + describe_scene(*in.map, lx, in.viewpoint) +
          please_give_rules(lx);
 }
@@ -232,20 +239,22 @@ std::string object_not_in_scene(const GuidanceInput& in) {
 std::string destination_not_in_cell(const GuidanceInput& in) {
   const Lexicon& lx = *in.lexicon;
   const auto containers = container_items(*in.map, lx, in.viewpoint);
-  const std::string name = in.destination.name ? name_word(*in.destination.name, lx)
-                                               : (zh(lx) ? "容器" : "container");
+  const std::string name =
+      in.destination.name ? name_word(*in.destination.name, lx) : (zh(lx) ? "容器" : "container");
   std::string missing;
   if (zh(lx)) {
     missing = (in.destination.location
                    ? location_word(*in.destination.location, lx, in.viewpoint) + "没有"
-                   : "这里没有") + name + "。";
+                   : "这里没有") +
+              name + "。";
     if (containers.empty()) return missing + "这里没有可以放东西的容器。";
     return missing + "这里有" + join_list(containers, "zh") + "，应该放到哪里？";
   }
   missing = "There is no " + name +
             (in.destination.location
                  ? " " + location_phrase_en(swap_side(*in.destination.location, in.viewpoint))
-                 : std::string()) + ".";
+                 : std::string()) +
+            ".";
   if (containers.empty()) return missing + " There is no container to put things in.";
   const bool single = containers.size() == 1 && group_containers(*in.map).front().count == 1;
   return missing + (single ? " There is " : " There are ") + join_list(containers, "en") +
@@ -281,8 +290,11 @@ std::string accepted(const GuidanceInput& in) {
   const auto items = object_items(groups, lx);
   const std::string where = container_word_of(in.container, lx, in.viewpoint);
   const bool container = !in.container.name.empty();
-  if (zh(lx)) return "好的，我会把" + join_list(items, "zh") + "放到" + where + (container ? "里" : "") + "。";
-  return "All right, I will put " + join_list(items, "en") + (container ? " in " : " to ") + where + ".";
+  if (zh(lx))
+    return "好的，我会把" + join_list(items, "zh") + "放到" + where + (container ? "里" : "") +
+           "。";
+  return "All right, I will put " + join_list(items, "en") + (container ? " in " : " to ") + where +
+         ".";
 }
 
 std::string uncovered(const GuidanceInput& in) {
@@ -297,7 +309,8 @@ std::string uncovered(const GuidanceInput& in) {
            (one_kind ? "哪个" + name_word(containers.front().name, lx) + "里？" : "哪里？");
   }
   const bool one = total(groups) == 1;
-  std::string out = std::string(one ? "Here is still " : "Here are still ") + join_list(items, "en");
+  std::string out =
+      std::string(one ? "Here is still " : "Here are still ") + join_list(items, "en");
   if (one_kind)
     return out + ", in which " + name_word(containers.front().name, lx) + " should " +
            (one ? "it" : "they") + " be placed?";
@@ -332,7 +345,8 @@ std::vector<ObjectGroup> group_objects(const std::vector<SceneObject>& objects) 
     auto it = std::find_if(groups.begin(), groups.end(), [&](const ObjectGroup& g) {
       return g.name == name && g.colour == o.colour && g.size == o.size_class;
     });
-    if (it == groups.end()) it = groups.insert(groups.end(), ObjectGroup{name, o.colour, o.size_class, 0});
+    if (it == groups.end())
+      it = groups.insert(groups.end(), ObjectGroup{name, o.colour, o.size_class, 0});
     ++it->count;
   }
   return groups;
@@ -350,9 +364,9 @@ std::string number_words(int n, const std::string& language) {
            (units ? kDigits[static_cast<std::size_t>(units)] : "");
   }
   static const std::array<const char*, 21> kWords{
-      "no",      "one",     "two",       "three",    "four",     "five",    "six",
-      "seven",   "eight",   "nine",      "ten",      "eleven",   "twelve",  "thirteen",
-      "fourteen", "fifteen", "sixteen",  "seventeen", "eighteen", "nineteen", "twenty"};
+      "no",       "one",     "two",     "three",     "four",     "five",     "six",
+      "seven",    "eight",   "nine",    "ten",       "eleven",   "twelve",   "thirteen",
+      "fourteen", "fifteen", "sixteen", "seventeen", "eighteen", "nineteen", "twenty"};
   if (n >= 0 && n <= 20) return kWords[static_cast<std::size_t>(n)];
   return std::to_string(n);
 }
@@ -363,9 +377,12 @@ std::string join_list(const std::vector<std::string>& items, const std::string& 
   for (std::size_t i = 0; i < items.size(); ++i) {
     if (i > 0) {
       const bool last = i + 1 == items.size();
-      if (chinese) out += last ? "和" : "、";
-      else if (last) out += items.size() > 2 ? ", and " : " and ";
-      else out += ", ";
+      if (chinese)
+        out += last ? "和" : "、";
+      else if (last)
+        out += items.size() > 2 ? ", and " : " and ";
+      else
+        out += ", ";
     }
     out += items[i];
   }
@@ -375,7 +392,8 @@ std::string join_list(const std::vector<std::string>& items, const std::string& 
 std::string group_phrase(const ObjectGroup& group, const Lexicon& lexicon) {
   std::string adjectives;
   const bool chinese = zh(lexicon);
-  for (const auto& [c, v] : {std::pair{WordClass::Size, group.size}, std::pair{WordClass::Colour, group.colour}})
+  for (const auto& [c, v] :
+       {std::pair{WordClass::Size, group.size}, std::pair{WordClass::Colour, group.colour}})
     if (!v.empty()) adjectives += lexicon.word_for(c, v) + (chinese ? "" : " ");
   const std::string word = name_word(group.name, lexicon);
   if (chinese) return number_words(group.count, "zh") + "个" + adjectives + word;
@@ -389,9 +407,10 @@ std::string object_phrase(const ObjectSpec& spec, const Lexicon& lexicon) {
   std::string adjectives;
   const bool chinese = zh(lexicon);
   if (spec.size) adjectives += lexicon.word_for(WordClass::Size, *spec.size) + (chinese ? "" : " ");
-  if (spec.colour) adjectives += lexicon.word_for(WordClass::Colour, *spec.colour) + (chinese ? "" : " ");
-  const std::string word = spec.name ? name_word(*spec.name, lexicon)
-                                     : (chinese ? "东西" : "object");
+  if (spec.colour)
+    adjectives += lexicon.word_for(WordClass::Colour, *spec.colour) + (chinese ? "" : " ");
+  const std::string word =
+      spec.name ? name_word(*spec.name, lexicon) : (chinese ? "东西" : "object");
   const int q = spec.quantity.value_or(0);
   if (chinese) {
     if (q == kQuantityAll) return "所有" + adjectives + word;
@@ -409,7 +428,8 @@ std::string destination_phrase(const DestinationSpec& spec, const Lexicon& lexic
   const bool chinese = zh(lexicon);
   const std::string location = spec.location ? swap_side(*spec.location, vp) : "";
   if (chinese) {
-    const std::string where = location.empty() ? "" : lexicon.word_for(WordClass::Location, location);
+    const std::string where =
+        location.empty() ? "" : lexicon.word_for(WordClass::Location, location);
     if (!spec.name) return where.empty() ? "那里" : where;
     return (where.empty() ? "" : where + "的") + name_word(*spec.name, lexicon);
   }
@@ -437,19 +457,32 @@ std::string describe_scene(const SemanticMap& map, const Lexicon& lexicon, Viewp
 std::string guidance(const GuidanceInput& in) {
   if (!in.lexicon || !in.map) return {};
   switch (in.state) {
-    case GuidanceState::RulesWanted: return rules_wanted(in);
-    case GuidanceState::NotUnderstood: return not_understood(in);
-    case GuidanceState::DestinationMissing: return destination_missing(in);
-    case GuidanceState::ObjectMissing: return object_missing(in);
-    case GuidanceState::ObjectNotInScene: return object_not_in_scene(in);
-    case GuidanceState::DestinationNotInCell: return destination_not_in_cell(in);
-    case GuidanceState::AmbiguousDestination: return ambiguous_destination(in);
-    case GuidanceState::Accepted: return accepted(in);
-    case GuidanceState::Uncovered: return uncovered(in);
-    case GuidanceState::Completed: return completed(in);
-    case GuidanceState::NothingOnTable: return nothing_on_table(in);
-    case GuidanceState::Stopping: return stopping(in);
-    case GuidanceState::Status: return status(in);
+    case GuidanceState::RulesWanted:
+      return rules_wanted(in);
+    case GuidanceState::NotUnderstood:
+      return not_understood(in);
+    case GuidanceState::DestinationMissing:
+      return destination_missing(in);
+    case GuidanceState::ObjectMissing:
+      return object_missing(in);
+    case GuidanceState::ObjectNotInScene:
+      return object_not_in_scene(in);
+    case GuidanceState::DestinationNotInCell:
+      return destination_not_in_cell(in);
+    case GuidanceState::AmbiguousDestination:
+      return ambiguous_destination(in);
+    case GuidanceState::Accepted:
+      return accepted(in);
+    case GuidanceState::Uncovered:
+      return uncovered(in);
+    case GuidanceState::Completed:
+      return completed(in);
+    case GuidanceState::NothingOnTable:
+      return nothing_on_table(in);
+    case GuidanceState::Stopping:
+      return stopping(in);
+    case GuidanceState::Status:
+      return status(in);
   }
   return {};
 }

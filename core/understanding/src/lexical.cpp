@@ -1,11 +1,12 @@
 // Lexical analysis: English tokenising with normalisation (case, punctuation,
 // plurals, misspellings), Chinese segmentation by maximum matching, and
 // part-of-speech tags from the lexicon.
+#include "lexical.hpp"
+
 #include <algorithm>
 #include <string>
 #include <vector>
 
-#include "lexical.hpp"
 #include "text.hpp"
 
 namespace sortcell::understanding {
@@ -23,10 +24,16 @@ bool pluralisable(WordClass c) {
 // from "an") nor verbs (an unknown noun such as "slider" must not become "slide").
 bool correctable(WordClass c) {
   switch (c) {
-    case WordClass::Object: case WordClass::Category: case WordClass::Container:
-    case WordClass::Colour: case WordClass::Size: case WordClass::Location:
+    case WordClass::Object:
+    case WordClass::Category:
+    case WordClass::Container:
+    case WordClass::Colour:
+    case WordClass::Size:
+    case WordClass::Location:
     case WordClass::RuleNoun:
-    case WordClass::Number: case WordClass::Ordinal: case WordClass::LocalityNoun:
+    case WordClass::Number:
+    case WordClass::Ordinal:
+    case WordClass::LocalityNoun:
     case WordClass::Surface:
       return true;
     default:
@@ -60,7 +67,8 @@ bool all_digits(const std::string& w) {
 }
 
 bool is_zh_numeral(char32_t c) {
-  return std::u32string_view(U"零〇一二两三四五六七八九十百千万").find(c) != std::u32string_view::npos;
+  return std::u32string_view(U"零〇一二两三四五六七八九十百千万").find(c) !=
+         std::u32string_view::npos;
 }
 
 std::size_t numeral_run(std::u32string_view text, std::size_t begin) {
@@ -129,7 +137,8 @@ int edit_distance(std::string_view a, std::string_view b) {
 }
 
 std::vector<Token> lex_english(std::string_view text, const Lexicon& lexicon,
-                               const SpellIndex& spelling, std::map<std::string, std::string>* corrected) {
+                               const SpellIndex& spelling,
+                               std::map<std::string, std::string>* corrected) {
   std::vector<std::string> words = split_words(text, true);
   if (words.size() > kMaxWords) words.resize(kMaxWords);
   std::vector<Token> out;
@@ -217,10 +226,14 @@ int parse_number_zh(std::u32string_view text) {
       continue;
     }
     long unit = 0;
-    if (c == U'十') unit = 10;
-    else if (c == U'百') unit = 100;
-    else if (c == U'千') unit = 1000;
-    else if (c == U'万') unit = 10000;
+    if (c == U'十')
+      unit = 10;
+    else if (c == U'百')
+      unit = 100;
+    else if (c == U'千')
+      unit = 1000;
+    else if (c == U'万')
+      unit = 10000;
     else if (c >= U'0' && c <= U'9') {
       digit = c - U'0';
       continue;
@@ -281,7 +294,8 @@ std::vector<std::string> segment_backward(std::u32string_view text, const Lexico
 std::vector<std::string> segment(std::u32string_view text, const Lexicon& lexicon) {
   auto forward = segment_forward(text, lexicon);
   auto backward = segment_backward(text, lexicon);
-  if (forward.size() != backward.size()) return forward.size() < backward.size() ? forward : backward;
+  if (forward.size() != backward.size())
+    return forward.size() < backward.size() ? forward : backward;
   auto singles = [&](const std::vector<std::string>& words) {
     return std::count_if(words.begin(), words.end(), [&](const std::string& w) {
       return utf8_length(w) == 1 && lexicon.find(w).empty();

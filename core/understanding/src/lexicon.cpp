@@ -11,32 +11,58 @@ namespace sortcell::understanding {
 
 const char* to_string(WordClass c) {
   switch (c) {
-    case WordClass::Object: return "object";
-    case WordClass::Category: return "category";
-    case WordClass::Container: return "container";
-    case WordClass::Colour: return "colour";
-    case WordClass::Size: return "size";
-    case WordClass::Location: return "location";
-    case WordClass::LocalityNoun: return "locality_noun";
-    case WordClass::Surface: return "surface";
-    case WordClass::Quantity: return "quantity";
-    case WordClass::Number: return "number";
-    case WordClass::Ordinal: return "ordinal";
-    case WordClass::Classifier: return "classifier";
-    case WordClass::PlaceVerb: return "place_verb";
-    case WordClass::OtherVerb: return "other_verb";
-    case WordClass::ForgetVerb: return "forget_verb";
-    case WordClass::ListVerb: return "list_verb";
-    case WordClass::RuleNoun: return "rule_noun";
-    case WordClass::Stop: return "stop";
-    case WordClass::Status: return "status";
-    case WordClass::DestMarker: return "destination_marker";
-    case WordClass::SourceMarker: return "source_marker";
-    case WordClass::ObjectMarker: return "object_marker";
-    case WordClass::Postposition: return "postposition";
-    case WordClass::Conjunction: return "conjunction";
-    case WordClass::Pronoun: return "pronoun";
-    case WordClass::Drop: return "drop";
+    case WordClass::Object:
+      return "object";
+    case WordClass::Category:
+      return "category";
+    case WordClass::Container:
+      return "container";
+    case WordClass::Colour:
+      return "colour";
+    case WordClass::Size:
+      return "size";
+    case WordClass::Location:
+      return "location";
+    case WordClass::LocalityNoun:
+      return "locality_noun";
+    case WordClass::Surface:
+      return "surface";
+    case WordClass::Quantity:
+      return "quantity";
+    case WordClass::Number:
+      return "number";
+    case WordClass::Ordinal:
+      return "ordinal";
+    case WordClass::Classifier:
+      return "classifier";
+    case WordClass::PlaceVerb:
+      return "place_verb";
+    case WordClass::OtherVerb:
+      return "other_verb";
+    case WordClass::ForgetVerb:
+      return "forget_verb";
+    case WordClass::ListVerb:
+      return "list_verb";
+    case WordClass::RuleNoun:
+      return "rule_noun";
+    case WordClass::Stop:
+      return "stop";
+    case WordClass::Status:
+      return "status";
+    case WordClass::DestMarker:
+      return "destination_marker";
+    case WordClass::SourceMarker:
+      return "source_marker";
+    case WordClass::ObjectMarker:
+      return "object_marker";
+    case WordClass::Postposition:
+      return "postposition";
+    case WordClass::Conjunction:
+      return "conjunction";
+    case WordClass::Pronoun:
+      return "pronoun";
+    case WordClass::Drop:
+      return "drop";
   }
   return "?";
 }
@@ -202,11 +228,11 @@ Result<Lexicon> load_lexicon(const std::filesystem::path& path) {
   } catch (const YAML::BadFile&) {
     return make_error(Diagnostic{loader.file, 0, 0, "cannot read the lexicon file"}.format());
   } catch (const YAML::ParserException& e) {
-    return make_error(
-        Diagnostic{loader.file, e.mark.line + 1, e.mark.column + 1, e.msg}.format());
+    return make_error(Diagnostic{loader.file, e.mark.line + 1, e.mark.column + 1, e.msg}.format());
   }
   if (!root.IsMap())
-    return make_error(Diagnostic{loader.file, 1, 1, "expected a map with 'language' and word sections"}.format());
+    return make_error(
+        Diagnostic{loader.file, 1, 1, "expected a map with 'language' and word sections"}.format());
 
   std::string language;
   std::unordered_map<std::string, std::string> plurals;
@@ -222,7 +248,9 @@ Result<Lexicon> load_lexicon(const std::filesystem::path& path) {
     if (key == "language") continue;
     if (key == "version") {
       if (!node.IsScalar() || node.Scalar() != "1")
-        loader.problem(node, "unsupported lexicon version '" + (node.IsScalar() ? node.Scalar() : std::string("?")) + "' (expected 1)");
+        loader.problem(node, "unsupported lexicon version '" +
+                                 (node.IsScalar() ? node.Scalar() : std::string("?")) +
+                                 "' (expected 1)");
     } else if (key == "objects") {
       if (!node.IsMap()) {
         loader.problem(node, "expected categories, each a map of lemmas to word lists");
@@ -267,8 +295,10 @@ Result<Lexicon> load_lexicon(const std::filesystem::path& path) {
     } else if (key == "drop") {
       loader.words(node, C::Drop, {});
     } else if (key == "verbs") {
-      loader.keyed(node, {{"place", C::PlaceVerb}, {"other", C::OtherVerb},
-                          {"forget", C::ForgetVerb}, {"list", C::ListVerb}});
+      loader.keyed(node, {{"place", C::PlaceVerb},
+                          {"other", C::OtherVerb},
+                          {"forget", C::ForgetVerb},
+                          {"list", C::ListVerb}});
     } else if (key == "intents") {
       // forget/list phrases carry the value "rules": they need no rule noun.
       if (!node.IsMap()) {
@@ -277,15 +307,23 @@ Result<Lexicon> load_lexicon(const std::filesystem::path& path) {
       }
       for (const auto& intent : node) {
         const std::string name = intent.first.Scalar();
-        if (name == "stop") loader.words(intent.second, C::Stop, "stop");
-        else if (name == "status") loader.words(intent.second, C::Status, "status");
-        else if (name == "forget") loader.words(intent.second, C::ForgetVerb, "rules");
-        else if (name == "list") loader.words(intent.second, C::ListVerb, "rules");
-        else loader.problem(intent.first, "unknown intent '" + name + "' (expected stop, status, forget, list)");
+        if (name == "stop")
+          loader.words(intent.second, C::Stop, "stop");
+        else if (name == "status")
+          loader.words(intent.second, C::Status, "status");
+        else if (name == "forget")
+          loader.words(intent.second, C::ForgetVerb, "rules");
+        else if (name == "list")
+          loader.words(intent.second, C::ListVerb, "rules");
+        else
+          loader.problem(intent.first,
+                         "unknown intent '" + name + "' (expected stop, status, forget, list)");
       }
     } else if (key == "markers") {
-      loader.keyed(node, {{"destination", C::DestMarker}, {"source", C::SourceMarker},
-                          {"object", C::ObjectMarker}, {"postposition", C::Postposition}});
+      loader.keyed(node, {{"destination", C::DestMarker},
+                          {"source", C::SourceMarker},
+                          {"object", C::ObjectMarker},
+                          {"postposition", C::Postposition}});
     } else if (key == "plurals") {
       if (!node.IsMap()) {
         loader.problem(node, "expected a map of singular to plural words");

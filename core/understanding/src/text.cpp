@@ -87,8 +87,19 @@ std::string lower_ascii(std::string_view text) {
 
 bool is_clause_punct(char32_t c) {
   switch (c) {
-    case '.': case ',': case ';': case ':': case '!': case '?':
-    case 0x3002: case 0xFF0C: case 0x3001: case 0xFF1B: case 0xFF1A: case 0xFF01: case 0xFF1F:
+    case '.':
+    case ',':
+    case ';':
+    case ':':
+    case '!':
+    case '?':
+    case 0x3002:
+    case 0xFF0C:
+    case 0x3001:
+    case 0xFF1B:
+    case 0xFF1A:
+    case 0xFF01:
+    case 0xFF1F:
     case 0x2026:
       return true;
     default:
@@ -112,8 +123,8 @@ void expand_contraction(std::string word, std::vector<std::string>& out) {
     return word.size() > s.size() && word.compare(word.size() - s.size(), s.size(), s) == 0;
   };
   auto cut = [&](std::size_t n) { return word.substr(0, word.size() - n); };
-  static const std::array<std::string_view, 10> kIs{"what", "that", "it",  "there", "here",
-                                                    "where", "who", "how", "he",   "she"};
+  static const std::array<std::string_view, 10> kIs{"what",  "that", "it",  "there", "here",
+                                                    "where", "who",  "how", "he",    "she"};
   if (word == "let's") {
     out.insert(out.end(), {"let", "us"});
   } else if (word == "won't" || word == "can't") {

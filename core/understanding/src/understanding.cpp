@@ -26,9 +26,9 @@ Result<Understanding> Understanding::load(const std::filesystem::path& dir) {
     auto lexicon = load_lexicon(path);
     if (!lexicon) return lexicon.error();
     if (lexicon->language() != language)
-      return make_error(Diagnostic{path.string(), 0, 0,
-                                   "the file says 'language: " + lexicon->language() +
-                                       "', expected '" + language + "'"}
+      return make_error(Diagnostic{
+          path.string(), 0, 0,
+          "the file says 'language: " + lexicon->language() + "', expected '" + language + "'"}
                             .format());
     u.lexicons_.emplace(language, std::move(*lexicon));
   }
@@ -105,20 +105,28 @@ struct Phrase {
 
 const char* modifier_kind(WordClass c) {
   switch (c) {
-    case WordClass::Colour: return "colour";
-    case WordClass::Size: return "size";
-    case WordClass::Quantity: return "quantity";
-    case WordClass::Number: return "number";
-    case WordClass::Ordinal: return "ordinal";
-    case WordClass::Location: return "locality";
-    default: return "modifier";
+    case WordClass::Colour:
+      return "colour";
+    case WordClass::Size:
+      return "size";
+    case WordClass::Quantity:
+      return "quantity";
+    case WordClass::Number:
+      return "number";
+    case WordClass::Ordinal:
+      return "ordinal";
+    case WordClass::Location:
+      return "locality";
+    default:
+      return "modifier";
   }
 }
 
 // An unknown English word used as a noun: its likely singular.
 std::string unknown_lemma(const Token& t) {
   std::string w = t.surface;
-  if (w.size() > 4 && w.compare(w.size() - 3, 3, "ies") == 0) return w.substr(0, w.size() - 3) + "y";
+  if (w.size() > 4 && w.compare(w.size() - 3, 3, "ies") == 0)
+    return w.substr(0, w.size() - 3) + "y";
   if (w.size() > 3 && w.back() == 's' && w[w.size() - 2] != 's') w.pop_back();
   return w;
 }
@@ -145,13 +153,15 @@ std::optional<int> quantity_of(const Phrase& p) {
 
 }  // namespace
 
-std::vector<Token> Understanding::tokenise(std::string_view text, const std::string& language) const {
+std::vector<Token> Understanding::tokenise(std::string_view text,
+                                           const std::string& language) const {
   if (language == "zh")
     return lex_chinese(text, lexicon("zh"), lexicon("en"), *en_spelling_, nullptr);
   return lex_english(text, lexicon("en"), *en_spelling_, nullptr);
 }
 
-Analysis Understanding::analyse(std::string_view text, std::string lang, Viewpoint viewpoint) const {
+Analysis Understanding::analyse(std::string_view text, std::string lang,
+                                Viewpoint viewpoint) const {
   Analysis a;
   Command& cmd = a.command;
   cmd.text = std::string(text);
@@ -216,8 +226,7 @@ Analysis Understanding::analyse(std::string_view text, std::string lang, Viewpoi
         if (cmd.rule_index) break;
       }
     }
-  } else if (any(WordClass::ListVerb, "rules") ||
-             (rule_noun && !any(WordClass::PlaceVerb))) {
+  } else if (any(WordClass::ListVerb, "rules") || (rule_noun && !any(WordClass::PlaceVerb))) {
     cmd.intent = Intent::ListRules;
   } else if (any(WordClass::Status)) {
     cmd.intent = Intent::Status;
@@ -296,7 +305,8 @@ Analysis Understanding::analyse(std::string_view text, std::string lang, Viewpoi
       default:
         if (is_modifier(t.word_class)) {
           // "push left the blue block": a determiner after a location starts a new phrase.
-          const bool determiner = t.word_class == WordClass::Quantity || t.word_class == WordClass::Number;
+          const bool determiner =
+              t.word_class == WordClass::Quantity || t.word_class == WordClass::Number;
           if (cur.head || cur.unknown_head || (determiner && cur.has(WordClass::Location))) close();
           start();
           cur.modifiers.push_back(&t);
@@ -320,8 +330,7 @@ Analysis Understanding::analyse(std::string_view text, std::string lang, Viewpoi
       p.role = "source";
     } else if (hc == WordClass::Container) {
       p.role = p.marker_class() == WordClass::ObjectMarker ? "object" : "destination";
-    } else if (hc == WordClass::LocalityNoun ||
-               (!hc && p.has(WordClass::Location) && !described)) {
+    } else if (hc == WordClass::LocalityNoun || (!hc && p.has(WordClass::Location) && !described)) {
       p.role = "destination";
     } else if (to && (hc == WordClass::Object || hc == WordClass::Category)) {
       p.role = "destination";  // a thing named as the destination: not a container
@@ -350,8 +359,8 @@ Analysis Understanding::analyse(std::string_view text, std::string lang, Viewpoi
   };
   // "put the box in the basket": of two containers, the unmarked one is the object.
   if (!find_role("object")) {
-    const auto destinations = std::count_if(phrases.begin(), phrases.end(),
-                                            [](const Phrase& p) { return p.role == "destination"; });
+    const auto destinations = std::count_if(
+        phrases.begin(), phrases.end(), [](const Phrase& p) { return p.role == "destination"; });
     for (Phrase& p : phrases) {
       if (destinations > 1 && p.role == "destination" && p.head_class() == WordClass::Container &&
           !p.marker && !p.postposition) {
@@ -396,7 +405,8 @@ Analysis Understanding::analyse(std::string_view text, std::string lang, Viewpoi
       if (!cmd.destination.location && p.role == "destination")
         cmd.destination.location = p.first(WordClass::Location);
     if (const Phrase* reference = find_role("reference"); reference && !cmd.destination.name) {
-      cmd.destination.name = reference->head ? reference->head->value : unknown_lemma(*reference->unknown_head);
+      cmd.destination.name =
+          reference->head ? reference->head->value : unknown_lemma(*reference->unknown_head);
       a.notes.push_back("the destination is given relative to '" + *cmd.destination.name + "'");
     }
     if (destination->has(WordClass::Colour))
@@ -427,11 +437,13 @@ Analysis Understanding::analyse(std::string_view text, std::string lang, Viewpoi
     a.tree.word = verb->surface;
     a.tree.value = verb->value;
   }
-  for (const Token* v : other_verbs) a.tree.children.push_back({"verb", "other", v->surface, v->value, {}});
+  for (const Token* v : other_verbs)
+    a.tree.children.push_back({"verb", "other", v->surface, v->value, {}});
   for (const Phrase& p : phrases) {
     SyntaxNode np{"np", p.role, "", "", {}};
     if (p.head) np.word = p.head->surface, np.value = p.head->value;
-    if (p.unknown_head) np.word = p.unknown_head->surface, np.value = unknown_lemma(*p.unknown_head);
+    if (p.unknown_head)
+      np.word = p.unknown_head->surface, np.value = unknown_lemma(*p.unknown_head);
     if (p.marker)
       np.children.push_back({"marker", to_string(p.marker->word_class), p.marker->surface, "", {}});
     for (const Token* m : p.modifiers)
@@ -441,7 +453,8 @@ Analysis Understanding::analyse(std::string_view text, std::string lang, Viewpoi
   return a;
 }
 
-Command Understanding::understand(std::string_view text, std::string lang, Viewpoint viewpoint) const {
+Command Understanding::understand(std::string_view text, std::string lang,
+                                  Viewpoint viewpoint) const {
   return analyse(text, std::move(lang), viewpoint).command;
 }
 

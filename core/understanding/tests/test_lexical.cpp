@@ -35,10 +35,12 @@ TEST_CASE("the lexicons load and list every word by class with canonical values"
   CHECK(en.language() == "en");
   CHECK(zh.language() == "zh");
   bool apple = false;
-  for (const auto& e : en.entries(WordClass::Object)) apple |= e.surface == "apple" && e.value == "apple" && e.category == "fruit";
+  for (const auto& e : en.entries(WordClass::Object))
+    apple |= e.surface == "apple" && e.value == "apple" && e.category == "fruit";
   CHECK(apple);
   bool basket = false;
-  for (const auto& e : zh.entries(WordClass::Container)) basket |= e.surface == "筐" && e.value == "basket";
+  for (const auto& e : zh.entries(WordClass::Container))
+    basket |= e.surface == "筐" && e.value == "basket";
   CHECK(basket);
   CHECK(en.word_for(WordClass::Location, "left") == "left");
   CHECK(zh.word_for(WordClass::Location, "left") == "左边");
@@ -101,8 +103,8 @@ TEST_CASE("English misspellings are corrected by edit distance, short words are 
 TEST_CASE("Chinese segmentation: forward and backward maximum matching") {
   const Lexicon& zh = nlu().lexicon("zh");
   const std::u32string text = decode_utf8("把所有红苹果放到左边的篮子里");
-  const std::vector<std::string> expected{"把", "所有", "红", "苹果", "放", "到",
-                                          "左边", "的", "篮子", "里"};
+  const std::vector<std::string> expected{"把", "所有", "红", "苹果", "放",
+                                          "到", "左边", "的", "篮子", "里"};
   CHECK(segment_forward(text, zh) == expected);
   CHECK(segment_backward(text, zh) == expected);
   CHECK(segment(text, zh) == expected);
@@ -130,7 +132,8 @@ TEST_CASE("Chinese numerals") {
 }
 
 TEST_CASE("UTF-8 decoding skips invalid bytes") {
-  CHECK(decode_utf8("a\xff\xfe" "b") == U"ab");
+  CHECK(decode_utf8("a\xff\xfe"
+                    "b") == U"ab");
   CHECK(decode_utf8("\xe8\x8b\xb9\xe6\x9e\x9c") == U"苹果");
   CHECK(decode_utf8("\xe8\x8b") == U"");  // cut short
   CHECK(encode_utf8(U"左边") == "左边");

@@ -53,9 +53,10 @@ TEST_CASE("the paper's commands in Chinese") {
 }
 
 TEST_CASE("both word orders, in both languages") {
-  for (const char* text : {"in the left basket put the red apples", "the red apples go in the left basket",
-                           "red apples into the basket on the left", "左边的篮子里放红苹果",
-                           "将红苹果放进左边的筐里", "红苹果都放到左边的篮子里"}) {
+  for (const char* text :
+       {"in the left basket put the red apples", "the red apples go in the left basket",
+        "red apples into the basket on the left", "左边的篮子里放红苹果", "将红苹果放进左边的筐里",
+        "红苹果都放到左边的篮子里"}) {
     INFO(text);
     const auto c = parse(text);
     CHECK(c.intent == Intent::Sort);
@@ -197,16 +198,17 @@ TEST_CASE("the operator's viewpoint swaps left and right") {
 TEST_CASE("the parse JSON follows DESIGN.md exactly") {
   const auto j = parse_json("Place all red apples in the left basket.");
   CHECK(j["intent"] == "sort");
-  CHECK(j["object"] == nlohmann::json({{"name", "apple"}, {"colour", "red"}, {"size", nullptr},
-                                       {"quantity", "all"}}));
+  CHECK(j["object"] ==
+        nlohmann::json(
+            {{"name", "apple"}, {"colour", "red"}, {"size", nullptr}, {"quantity", "all"}}));
   CHECK(j["destination"] == nlohmann::json({{"name", "basket"}, {"location", "left"}}));
   CHECK(j["complete"] == true);
   const auto zh = parse_json("把苹果放进筐里");
   CHECK(zh["object"]["name"] == "apple");
   CHECK(zh["destination"]["name"] == "basket");
   CHECK(zh["complete"] == false);
-  const auto with_tree = nlohmann::json::parse(
-      analysis_to_json(nlu().analyse("put the apple left"), true));
+  const auto with_tree =
+      nlohmann::json::parse(analysis_to_json(nlu().analyse("put the apple left"), true));
   CHECK(with_tree["tree"]["kind"] == "command");
   CHECK(with_tree.contains("dropped"));
 }

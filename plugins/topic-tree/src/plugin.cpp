@@ -61,7 +61,7 @@ class TopicTreeMatcher final : public RuleMatcher {
     MatchResult result;
     const u::Lexicon& lexicon = understanding_.lexicon(command.language);
     u::GuidanceInput g{u::GuidanceState::RulesWanted, &lexicon, viewpoint_, &map, command.object,
-                       command.destination, {}, {}};
+                       command.destination,           {},       {}};
     auto finish = [&](MatchResult::State state, u::GuidanceState guidance) {
       result.state = state;
       g.state = guidance;
@@ -69,9 +69,12 @@ class TopicTreeMatcher final : public RuleMatcher {
       return result;
     };
     switch (command.intent) {
-      case Intent::Sort: break;
-      case Intent::Stop: return finish(MatchResult::State::NotACommand, u::GuidanceState::Stopping);
-      case Intent::Status: return finish(MatchResult::State::NotACommand, u::GuidanceState::Status);
+      case Intent::Sort:
+        break;
+      case Intent::Stop:
+        return finish(MatchResult::State::NotACommand, u::GuidanceState::Stopping);
+      case Intent::Status:
+        return finish(MatchResult::State::NotACommand, u::GuidanceState::Status);
       case Intent::ListRules:
         result.guidance = list_rules(lexicon);
         return result;
@@ -81,8 +84,9 @@ class TopicTreeMatcher final : public RuleMatcher {
           result.guidance = zh ? "没有这条规则。" + list_rules(lexicon)
                                : "There is no such rule. " + list_rules(lexicon);
         } else if (command.rule_index) {
-          result.guidance = zh ? "好的，我忘记了第" + std::to_string(*command.rule_index) + "条规则。"
-                               : "All right, I forgot rule " + std::to_string(*command.rule_index) + ".";
+          result.guidance =
+              zh ? "好的，我忘记了第" + std::to_string(*command.rule_index) + "条规则。"
+                 : "All right, I forgot rule " + std::to_string(*command.rule_index) + ".";
         } else {
           result.guidance = zh ? "好的，我忘记了所有规则。" : "All right, I forgot all the rules.";
         }
@@ -108,9 +112,9 @@ class TopicTreeMatcher final : public RuleMatcher {
     if (!object_given && !destination_given)
       return finish(MatchResult::State::Incomplete, u::GuidanceState::RulesWanted);
     if (!object_given)
-      return finish(MatchResult::State::Incomplete,
-                    s.destination ? u::GuidanceState::ObjectMissing
-                                  : u::GuidanceState::DestinationNotInCell);
+      return finish(MatchResult::State::Incomplete, s.destination
+                                                        ? u::GuidanceState::ObjectMissing
+                                                        : u::GuidanceState::DestinationNotInCell);
     if (g.object_ids.empty())
       return finish(MatchResult::State::ObjectNotInScene, u::GuidanceState::ObjectNotInScene);
     if (!destination_given)
@@ -118,7 +122,8 @@ class TopicTreeMatcher final : public RuleMatcher {
     if (s.destination_ambiguous)
       return finish(MatchResult::State::Incomplete, u::GuidanceState::AmbiguousDestination);
     if (!s.destination)
-      return finish(MatchResult::State::DestinationNotInCell, u::GuidanceState::DestinationNotInCell);
+      return finish(MatchResult::State::DestinationNotInCell,
+                    u::GuidanceState::DestinationNotInCell);
 
     // Valid: the rule joins the base (replacing one with the same object node).
     Rule rule;
@@ -175,8 +180,14 @@ class TopicTreeMatcher final : public RuleMatcher {
   }
 
   Result<std::string> do_describe(const SemanticMap& map, const std::string& language) override {
-    u::GuidanceInput g{u::GuidanceState::Status, &understanding_.lexicon(language), viewpoint_, &map,
-                       {}, {}, {}, {}};
+    u::GuidanceInput g{u::GuidanceState::Status,
+                       &understanding_.lexicon(language),
+                       viewpoint_,
+                       &map,
+                       {},
+                       {},
+                       {},
+                       {}};
     return u::guidance(g);
   }
 
@@ -243,5 +254,6 @@ class TopicTreeMatcher final : public RuleMatcher {
 
 }  // namespace sortcell::topic_tree
 
-SORTCELL_PLUGIN(sortcell::topic_tree::TopicTreeMatcher, sortcell::RuleMatcher, "topic-tree", "1.0.0",
+SORTCELL_PLUGIN(sortcell::topic_tree::TopicTreeMatcher, sortcell::RuleMatcher, "topic-tree",
+                "1.0.0",
                 "rule base as a topic tree: map_match, guidance, persistent rules (en, zh)");

@@ -24,7 +24,8 @@ const std::set<std::string> kLocations{"left", "right", "back", "front"};
 
 // An optional string field: absent or null -> nullopt.
 Status optional_field(const std::filesystem::path& file, const YAML::Node& map, const char* key,
-                      std::optional<std::string>& out, const std::set<std::string>* allowed = nullptr) {
+                      std::optional<std::string>& out,
+                      const std::set<std::string>* allowed = nullptr) {
   const YAML::Node node = map[key];
   if (!node || node.IsNull()) return {};
   if (!node.IsScalar() || node.Scalar().empty())
@@ -32,8 +33,9 @@ Status optional_field(const std::filesystem::path& file, const YAML::Node& map, 
   if (allowed && !allowed->count(node.Scalar())) {
     std::string list;
     for (const auto& a : *allowed) list += (list.empty() ? "" : ", ") + a;
-    return at(file, node, std::string("'") + key + "' must be one of " + list + ", not '" +
-                              node.Scalar() + "'");
+    return at(
+        file, node,
+        std::string("'") + key + "' must be one of " + list + ", not '" + node.Scalar() + "'");
   }
   out = node.Scalar();
   return {};
@@ -69,10 +71,12 @@ Result<Rule> read_rule(const std::filesystem::path& file, const YAML::Node& node
   if (node["language"] && node["language"].IsScalar()) rule.language = node["language"].Scalar();
   const YAML::Node object = node["object"];
   if (!object || !object.IsMap()) return at(file, node, "the rule has no 'object' map");
-  if (auto s = check_keys(file, object, {"name", "colour", "size", "quantity"}); !s) return s.error();
+  if (auto s = check_keys(file, object, {"name", "colour", "size", "quantity"}); !s)
+    return s.error();
   if (auto s = optional_field(file, object, "name", rule.object.name); !s) return s.error();
   if (auto s = optional_field(file, object, "colour", rule.object.colour); !s) return s.error();
-  if (auto s = optional_field(file, object, "size", rule.object.size, &kSizes); !s) return s.error();
+  if (auto s = optional_field(file, object, "size", rule.object.size, &kSizes); !s)
+    return s.error();
   const YAML::Node quantity = object["quantity"];
   if (quantity && !quantity.IsNull()) {
     if (quantity.IsScalar() && quantity.Scalar() == "all") {
@@ -87,10 +91,14 @@ Result<Rule> read_rule(const std::filesystem::path& file, const YAML::Node& node
     }
   }
   const YAML::Node destination = node["destination"];
-  if (!destination || !destination.IsMap()) return at(file, node, "the rule has no 'destination' map");
+  if (!destination || !destination.IsMap())
+    return at(file, node, "the rule has no 'destination' map");
   if (auto s = check_keys(file, destination, {"name", "location"}); !s) return s.error();
-  if (auto s = optional_field(file, destination, "name", rule.destination.name); !s) return s.error();
-  if (auto s = optional_field(file, destination, "location", rule.destination.location, &kLocations); !s)
+  if (auto s = optional_field(file, destination, "name", rule.destination.name); !s)
+    return s.error();
+  if (auto s =
+          optional_field(file, destination, "location", rule.destination.location, &kLocations);
+      !s)
     return s.error();
   if (!rule.object.name && !rule.object.colour && !rule.object.size)
     return at(file, object, "the rule's object names nothing (give name, colour or size)");
@@ -101,8 +109,10 @@ Result<Rule> read_rule(const std::filesystem::path& file, const YAML::Node& node
 
 void emit_optional(YAML::Emitter& out, const char* key, const std::optional<std::string>& value) {
   out << YAML::Key << key << YAML::Value;
-  if (value) out << *value;
-  else out << YAML::Null;
+  if (value)
+    out << *value;
+  else
+    out << YAML::Null;
 }
 
 }  // namespace
@@ -114,18 +124,20 @@ Result<std::vector<Rule>> read_rules(const std::filesystem::path& file) {
   } catch (const YAML::BadFile&) {
     return make_error(Diagnostic{file.string(), 0, 0, "cannot read the rule base"}.format());
   } catch (const YAML::ParserException& e) {
-    return make_error(Diagnostic{file.string(), e.mark.line + 1, e.mark.column + 1, e.msg}.format());
+    return make_error(
+        Diagnostic{file.string(), e.mark.line + 1, e.mark.column + 1, e.msg}.format());
   }
   if (!root.IsMap())
-    return make_error(Diagnostic{file.string(), 1, 1, "expected a map with 'version' and 'rules'"}.format());
+    return make_error(
+        Diagnostic{file.string(), 1, 1, "expected a map with 'version' and 'rules'"}.format());
   if (auto s = check_keys(file, root, {"version", "rules"}); !s) return s.error();
   const YAML::Node version = root["version"];
   if (!version) return make_error(Diagnostic{file.string(), 1, 1, "missing 'version'"}.format());
   if (!version.IsScalar() || version.Scalar() != std::to_string(kRuleFileVersion))
-    return at(file, version, "unsupported rule base version '" +
-                                 (version.IsScalar() ? version.Scalar() : std::string("?")) +
-                                 "' (this sortcell reads version " +
-                                 std::to_string(kRuleFileVersion) + ")");
+    return at(file, version,
+              "unsupported rule base version '" +
+                  (version.IsScalar() ? version.Scalar() : std::string("?")) +
+                  "' (this sortcell reads version " + std::to_string(kRuleFileVersion) + ")");
   std::vector<Rule> rules;
   const YAML::Node list = root["rules"];
   if (!list || list.IsNull()) return rules;
@@ -143,7 +155,8 @@ Result<std::vector<Rule>> read_rules(const std::filesystem::path& file) {
 
 std::string rules_to_yaml(const std::vector<Rule>& rules) {
   YAML::Emitter out;
-  out << YAML::Comment("sortcell rule base: the sorting rules users gave (topic tree: object -> destination)");
+  out << YAML::Comment(
+      "sortcell rule base: the sorting rules users gave (topic tree: object -> destination)");
   out << YAML::BeginMap;
   out << YAML::Key << "version" << YAML::Value << kRuleFileVersion;
   out << YAML::Key << "rules" << YAML::Value << YAML::BeginSeq;
@@ -157,9 +170,12 @@ std::string rules_to_yaml(const std::vector<Rule>& rules) {
     emit_optional(out, "colour", r.object.colour);
     emit_optional(out, "size", r.object.size);
     out << YAML::Key << "quantity" << YAML::Value;
-    if (!r.object.quantity) out << YAML::Null;
-    else if (*r.object.quantity == kQuantityAll) out << "all";
-    else out << *r.object.quantity;
+    if (!r.object.quantity)
+      out << YAML::Null;
+    else if (*r.object.quantity == kQuantityAll)
+      out << "all";
+    else
+      out << *r.object.quantity;
     out << YAML::EndMap;
     out << YAML::Key << "destination" << YAML::Value << YAML::Flow << YAML::BeginMap;
     emit_optional(out, "name", r.destination.name);
@@ -206,7 +222,9 @@ Result<std::filesystem::path> set_aside(const std::filesystem::path& file) {
     if (std::filesystem::exists(target)) continue;
     std::error_code ec;
     std::filesystem::rename(file, target, ec);
-    if (ec) return make_error(file.string() + ": error: cannot move the corrupt rule base aside: " + ec.message());
+    if (ec)
+      return make_error(file.string() +
+                        ": error: cannot move the corrupt rule base aside: " + ec.message());
     return target;
   }
   return make_error(file.string() + ": error: too many corrupt rule bases set aside already");

@@ -96,10 +96,12 @@ NodeStates node_states(const ObjectSpec& object, const DestinationSpec& destinat
   return s;
 }
 
-CoverageResult cover(const std::vector<Rule>& rules, const SemanticMap& map, const CellGeometry* cell) {
+CoverageResult cover(const std::vector<Rule>& rules, const SemanticMap& map,
+                     const CellGeometry* cell) {
   CoverageResult result;
   std::vector<std::optional<SceneObject>> destinations;
-  for (const auto& rule : rules) destinations.push_back(resolve_destination(rule.destination, map, cell));
+  for (const auto& rule : rules)
+    destinations.push_back(resolve_destination(rule.destination, map, cell));
 
   std::vector<std::vector<int>> covered(rules.size());
   for (const auto& o : map.objects) {
@@ -110,8 +112,10 @@ CoverageResult cover(const std::vector<Rule>& rules, const SemanticMap& map, con
       const int score = specificity(rules[r].object, o);
       if (score >= best_score) best = static_cast<int>(r), best_score = score;  // later wins ties
     }
-    if (best >= 0) covered[static_cast<std::size_t>(best)].push_back(o.id);
-    else result.uncovered.push_back(o.id);
+    if (best >= 0)
+      covered[static_cast<std::size_t>(best)].push_back(o.id);
+    else
+      result.uncovered.push_back(o.id);
   }
   for (std::size_t r = 0; r < rules.size(); ++r) {
     if (!destinations[r]) continue;

@@ -21,9 +21,9 @@ struct NodeStates {
   bool obj_name = false, obj_size = false, obj_colour = false, obj_location = false;
   bool des_name = false, des_location = false;
   bool object = false, destination = false;
-  bool topic = false;  // sorting: both intermediate nodes effective
+  bool topic = false;                  // sorting: both intermediate nodes effective
   bool destination_ambiguous = false;  // a name that several containers share, no location
-  std::string to_string() const;      // "Obj_name=1 Obj_size=0 ... topic=0"
+  std::string to_string() const;       // "Obj_name=1 Obj_size=0 ... topic=0"
 };
 
 // Does the scene object satisfy every attribute the spec gives?
@@ -51,7 +51,8 @@ struct CoverageResult {
   std::vector<Coverage> coverage;  // one per rule whose destination resolves, in rule order
   std::vector<int> uncovered;      // objects to sort that no rule covers
 };
-CoverageResult cover(const std::vector<Rule>& rules, const SemanticMap& map, const CellGeometry* cell);
+CoverageResult cover(const std::vector<Rule>& rules, const SemanticMap& map,
+                     const CellGeometry* cell);
 
 bool is_container(const SceneObject& object);
 

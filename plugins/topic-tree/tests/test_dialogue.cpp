@@ -158,12 +158,15 @@ TEST_CASE("rule base commands: list and forget by voice") {
   auto lib = open_library(SORTCELL_TEST_PLUGIN);
   TestEnvironment env;
   auto matcher = configured<RuleMatcher>(*lib, env, params());
-  REQUIRE(matcher->submit(words().understand("Place all red apples in the left basket."), paper_scene()).ok());
+  REQUIRE(
+      matcher->submit(words().understand("Place all red apples in the left basket."), paper_scene())
+          .ok());
   REQUIRE(matcher->submit(words().understand("green apples to the right"), paper_scene()).ok());
   auto listed = matcher->submit(words().understand("what are the rules?"), paper_scene());
   REQUIRE(listed.ok());
-  CHECK(listed->guidance ==
-        "Rule 1: put all red apples in the left basket. Rule 2: put all green apples to the right.");
+  CHECK(
+      listed->guidance ==
+      "Rule 1: put all red apples in the left basket. Rule 2: put all green apples to the right.");
   auto zh = matcher->submit(words().understand("有哪些规则"), paper_scene());
   REQUIRE(zh.ok());
   CHECK(zh->guidance == "规则1：把所有红苹果放到左边的篮子里。规则2：把所有绿苹果放到右边。");

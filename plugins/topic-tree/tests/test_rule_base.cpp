@@ -58,7 +58,8 @@ TEST_CASE("the rule file is human-readable, versioned and round-trips") {
   CHECK_FALSE((*back)[1].destination.name.has_value());
   // No temporary file is left beside it.
   int files = 0;
-  for (const auto& e : std::filesystem::directory_iterator(env.root())) files += e.is_regular_file();
+  for (const auto& e : std::filesystem::directory_iterator(env.root()))
+    files += e.is_regular_file();
   CHECK(files == 1);
 }
 
@@ -69,12 +70,15 @@ TEST_CASE("bad rule files are reported with file, line and column") {
   auto r = topic_tree::read_rules(file);
   REQUIRE_FALSE(r.ok());
   CHECK(r.message().find(file.string() + ":1:10: error: unsupported rule base version '2'") == 0);
-  write(file, "version: 1\nrules:\n  - id: 1\n    object: {name: apple, size: huge}\n    destination: {location: left}\n");
+  write(file,
+        "version: 1\nrules:\n  - id: 1\n    object: {name: apple, size: huge}\n    destination: "
+        "{location: left}\n");
   r = topic_tree::read_rules(file);
   REQUIRE_FALSE(r.ok());
   CHECK(r.message().find(":4:") != std::string::npos);
   CHECK(r.message().find("'size' must be one of big, small") != std::string::npos);
-  write(file, "version: 1\nrules: [ {id: 1, object: {name: apple}, destination: {location: up}} ]\n");
+  write(file,
+        "version: 1\nrules: [ {id: 1, object: {name: apple}, destination: {location: up}} ]\n");
   CHECK_FALSE(topic_tree::read_rules(file).ok());
   write(file, "version: 1\nrules: {{{\n");
   CHECK_FALSE(topic_tree::read_rules(file).ok());
@@ -113,7 +117,8 @@ TEST_CASE("node states of the topic tree") {
   CellGeometry cell;
   cell.slots = {{"left", {0.35, 0.65, 0}}, {"right", {0.35, -0.65, 0}}, {"back", {-0.45, 0, 0}}};
   ObjectSpec red_apples{std::string("apple"), std::string("red"), std::nullopt, kQuantityAll};
-  auto s = topic_tree::node_states(red_apples, {std::string("basket"), std::string("left")}, scene, &cell);
+  auto s = topic_tree::node_states(red_apples, {std::string("basket"), std::string("left")}, scene,
+                                   &cell);
   CHECK(s.topic);
   CHECK(s.to_string() ==
         "Obj_name=1 Obj_size=0 Obj_colour=1 Obj_location=0 Des_name=1 Des_location=1 object=1 "

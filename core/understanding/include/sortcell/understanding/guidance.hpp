@@ -14,19 +14,19 @@ namespace sortcell::understanding {
 
 // The node-state sets that have a dialogue generating function.
 enum class GuidanceState {
-  RulesWanted,          // nothing usable given: describe the scene, ask for rules
-  NotUnderstood,        // not a command of this cell: say so, describe, ask for rules
-  DestinationMissing,   // object known, destination (location) not
-  ObjectMissing,        // destination known, object not
-  ObjectNotInScene,     // no object of the scene satisfies the object node
-  DestinationNotInCell, // no container of the cell satisfies the destination node
-  AmbiguousDestination, // a container name without location, several of them stand in the cell
-  Accepted,             // a valid rule: what it covers now
-  Uncovered,            // objects left that no rule covers ("Here are still ...")
-  Completed,            // nothing left to sort: "Sorting is completed."
-  NothingOnTable,       // a rule was given, but the table is empty
-  Stopping,             // stop intent
-  Status,               // what the scene holds
+  RulesWanted,           // nothing usable given: describe the scene, ask for rules
+  NotUnderstood,         // not a command of this cell: say so, describe, ask for rules
+  DestinationMissing,    // object known, destination (location) not
+  ObjectMissing,         // destination known, object not
+  ObjectNotInScene,      // no object of the scene satisfies the object node
+  DestinationNotInCell,  // no container of the cell satisfies the destination node
+  AmbiguousDestination,  // a container name without location, several of them stand in the cell
+  Accepted,              // a valid rule: what it covers now
+  Uncovered,             // objects left that no rule covers ("Here are still ...")
+  Completed,             // nothing left to sort: "Sorting is completed."
+  NothingOnTable,        // a rule was given, but the table is empty
+  Stopping,              // stop intent
+  Status,                // what the scene holds
 };
 
 // Objects of the map grouped by what a person would call them.
@@ -39,14 +39,14 @@ std::vector<ObjectGroup> group_objects(const std::vector<SceneObject>& objects);
 
 struct GuidanceInput {
   GuidanceState state = GuidanceState::RulesWanted;
-  const Lexicon* lexicon = nullptr;        // of the user's language: the words to say
+  const Lexicon* lexicon = nullptr;  // of the user's language: the words to say
   Viewpoint viewpoint = Viewpoint::Robot;
-  const SemanticMap* map = nullptr;        // the scene (never null when describing)
-  ObjectSpec object;                       // the command's object node
-  DestinationSpec destination;             // the command's destination node
-  std::vector<int> object_ids;             // the objects the state is about (covered, uncovered,
-                                           // matching the object node)
-  SceneObject container;                   // Accepted: where they go
+  const SemanticMap* map = nullptr;  // the scene (never null when describing)
+  ObjectSpec object;                 // the command's object node
+  DestinationSpec destination;       // the command's destination node
+  std::vector<int> object_ids;       // the objects the state is about (covered, uncovered,
+                                     // matching the object node)
+  SceneObject container;             // Accepted: where they go
 };
 
 // Dispatches to the state's dialogue generating function.

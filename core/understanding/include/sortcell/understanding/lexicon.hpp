@@ -16,40 +16,40 @@ namespace sortcell::understanding {
 
 // Word classes double as the part-of-speech tags of the lexical analysis.
 enum class WordClass {
-  Object,         // a thing to sort: apple (value "apple", category "fruit")
-  Category,       // a whole category or any object: fruit, object, thing
-  Container,      // a destination: basket, box, bin
-  Colour,         // red, green
-  Size,           // big, small
-  Location,       // left, right, back, front
-  LocalityNoun,   // side, corner: nouns that only carry a location
-  Surface,        // table, board: where objects lie (never a destination)
-  Quantity,       // all, every, a, the, 所有 (value: all | one | definite)
-  Number,         // two, 3, 三 (value: the integer)
-  Ordinal,        // second, 第 (value: the integer, or "" for a marker like 第)
-  Classifier,     // 个, 只: counted-noun measure words
-  PlaceVerb,      // put, place, sort, 放
-  OtherVerb,      // open, rotate, lift: actions the cell does not do
-  ForgetVerb,     // forget, delete, 忘记
-  ListVerb,       // list, show, 列出
-  RuleNoun,       // rule, 规则
-  Stop,           // stop, halt, 停
-  Status,         // what do you see, 你看到了什么
-  DestMarker,     // in, into, to, 到, 进
-  SourceMarker,   // from, off
-  ObjectMarker,   // 把, 将 (the object comes next)
-  Postposition,   // 里, 上: closes a destination phrase in Chinese
-  Conjunction,    // and, then
-  Pronoun,        // it, them
-  Drop,           // please, carefully, 请, 帮我: removed before the syntax analysis
+  Object,        // a thing to sort: apple (value "apple", category "fruit")
+  Category,      // a whole category or any object: fruit, object, thing
+  Container,     // a destination: basket, box, bin
+  Colour,        // red, green
+  Size,          // big, small
+  Location,      // left, right, back, front
+  LocalityNoun,  // side, corner: nouns that only carry a location
+  Surface,       // table, board: where objects lie (never a destination)
+  Quantity,      // all, every, a, the, 所有 (value: all | one | definite)
+  Number,        // two, 3, 三 (value: the integer)
+  Ordinal,       // second, 第 (value: the integer, or "" for a marker like 第)
+  Classifier,    // 个, 只: counted-noun measure words
+  PlaceVerb,     // put, place, sort, 放
+  OtherVerb,     // open, rotate, lift: actions the cell does not do
+  ForgetVerb,    // forget, delete, 忘记
+  ListVerb,      // list, show, 列出
+  RuleNoun,      // rule, 规则
+  Stop,          // stop, halt, 停
+  Status,        // what do you see, 你看到了什么
+  DestMarker,    // in, into, to, 到, 进
+  SourceMarker,  // from, off
+  ObjectMarker,  // 把, 将 (the object comes next)
+  Postposition,  // 里, 上: closes a destination phrase in Chinese
+  Conjunction,   // and, then
+  Pronoun,       // it, them
+  Drop,          // please, carefully, 请, 帮我: removed before the syntax analysis
 };
 const char* to_string(WordClass word_class);
 
 struct LexEntry {
-  std::string surface;    // as written in the lexicon, lower case ("star fruit", "苹果")
+  std::string surface;  // as written in the lexicon, lower case ("star fruit", "苹果")
   WordClass word_class = WordClass::Drop;
-  std::string value;      // canonical English lemma or value ("apple", "left", "all", "3")
-  std::string category;   // Object only: its category ("fruit")
+  std::string value;     // canonical English lemma or value ("apple", "left", "all", "3")
+  std::string category;  // Object only: its category ("fruit")
 };
 
 class Lexicon {
@@ -95,6 +95,6 @@ std::filesystem::path default_lexicon_dir();
 std::u32string decode_utf8(std::string_view text);  // invalid bytes are skipped
 std::string encode_utf8(std::u32string_view text);
 bool is_cjk(char32_t c);
-std::size_t utf8_length(std::string_view text);   // code points
+std::size_t utf8_length(std::string_view text);  // code points
 
 }  // namespace sortcell::understanding

@@ -31,12 +31,12 @@ struct Token {
   std::string surface;     // as in the text (lower case); misspellings as typed
   std::string normalised;  // the lexicon surface it matched ("apples" -> "apple")
   WordClass word_class = WordClass::Drop;
-  std::string value;       // canonical value from the lexicon
-  std::string category;    // Object: its category
+  std::string value;               // canonical value from the lexicon
+  std::string category;            // Object: its category
   std::vector<LexEntry> readings;  // every lexicon entry of the word; the chosen one first
-  bool plural = false;     // English plural form
-  bool known = true;       // false: no lexicon entry (word_class is then meaningless)
-  bool boundary = false;   // punctuation: ends a clause
+  bool plural = false;             // English plural form
+  bool known = true;               // false: no lexicon entry (word_class is then meaningless)
+  bool boundary = false;           // punctuation: ends a clause
 };
 
 // A node of the syntax tree. Roots are "command" with the verb as its word
@@ -44,10 +44,10 @@ struct Token {
 // source | other); their children are modifiers (colour, size, quantity,
 // number, locality, marker).
 struct SyntaxNode {
-  std::string kind;    // command | np | colour | size | quantity | number | locality | marker
-  std::string role;    // np: object | destination | source | other
-  std::string word;    // surface word(s)
-  std::string value;   // canonical value
+  std::string kind;   // command | np | colour | size | quantity | number | locality | marker
+  std::string role;   // np: object | destination | source | other
+  std::string word;   // surface word(s)
+  std::string value;  // canonical value
   std::vector<SyntaxNode> children;
 };
 
@@ -56,11 +56,11 @@ using SyntaxTree = SyntaxNode;
 struct Analysis {
   Command command;
   SyntaxNode tree;
-  std::vector<Token> tokens;               // after lexical analysis
-  std::vector<std::string> dropped;        // removed by the syntax pre-processing
-  std::vector<std::string> unknown;        // words not in the lexicon
+  std::vector<Token> tokens;                     // after lexical analysis
+  std::vector<std::string> dropped;              // removed by the syntax pre-processing
+  std::vector<std::string> unknown;              // words not in the lexicon
   std::map<std::string, std::string> corrected;  // misspelling -> lexicon word
-  std::vector<std::string> notes;          // why parts were ignored, for users
+  std::vector<std::string> notes;                // why parts were ignored, for users
 };
 
 class Understanding {

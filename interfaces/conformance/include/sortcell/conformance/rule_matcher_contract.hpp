@@ -20,8 +20,8 @@
 
 namespace sortcell::conformance {
 
-inline SceneObject fruit(int id, const std::string& name, const std::string& colour,
-                         double x = 0.5, double y = 0.0) {
+inline SceneObject fruit(int id, const std::string& name, const std::string& colour, double x = 0.5,
+                         double y = 0.0) {
   SceneObject o;
   o.id = id;
   o.category = "fruit";
@@ -47,9 +47,11 @@ inline SceneObject container(int id, const std::string& name, const std::string&
 inline SemanticMap paper_scene(bool with_red = true, bool with_green = true) {
   SemanticMap map;
   if (with_red)
-    for (int id = 1; id <= 3; ++id) map.objects.push_back(fruit(id, "apple", "red", 0.4, -0.2 + 0.1 * id));
+    for (int id = 1; id <= 3; ++id)
+      map.objects.push_back(fruit(id, "apple", "red", 0.4, -0.2 + 0.1 * id));
   if (with_green)
-    for (int id = 4; id <= 5; ++id) map.objects.push_back(fruit(id, "apple", "green", 0.6, -0.5 + 0.1 * id));
+    for (int id = 4; id <= 5; ++id)
+      map.objects.push_back(fruit(id, "apple", "green", 0.6, -0.5 + 0.1 * id));
   map.objects.push_back(container(6, "basket", "left"));
   map.objects.push_back(container(7, "basket", "right"));
   return map;
@@ -106,7 +108,8 @@ TEST_CASE_TEMPLATE_DEFINE("rule matcher contract", Traits, sortcell_rule_matcher
     TestEnvironment env;
     auto m = configured<I>(*lib, env, Traits::valid_params());
     const SemanticMap scene = paper_scene();
-    auto no_destination = m->submit(sort_command("fruit", std::nullopt, std::nullopt, std::nullopt), scene);
+    auto no_destination =
+        m->submit(sort_command("fruit", std::nullopt, std::nullopt, std::nullopt), scene);
     REQUIRE(no_destination.ok());
     CHECK(no_destination->state == State::Incomplete);
     CHECK_FALSE(no_destination->guidance.empty());
@@ -195,7 +198,9 @@ TEST_CASE_TEMPLATE_DEFINE("rule matcher contract", Traits, sortcell_rule_matcher
     TestEnvironment env;
     auto m = configured<I>(*lib, env, Traits::valid_params());
     CHECK(m->submit(Command{}, SemanticMap{}).ok());
-    CHECK(m->submit(sort_command(std::nullopt, std::nullopt, std::nullopt, std::nullopt), SemanticMap{}).ok());
+    CHECK(m->submit(sort_command(std::nullopt, std::nullopt, std::nullopt, std::nullopt),
+                    SemanticMap{})
+              .ok());
     CHECK(m->match_all(SemanticMap{}, "xx").ok());
     CHECK(m->describe(paper_scene(), "zh").ok());
   }
