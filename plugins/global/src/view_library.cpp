@@ -1,6 +1,8 @@
 #include "view_library.hpp"
 
 #include <flann/flann.hpp>
+#include <unistd.h>
+
 #include <fstream>
 #include <sstream>
 

@@ -43,6 +43,9 @@ TEST_CASE("the milk carton of PCL's real scene is found at its pose") {
   frame.origin = scene_file.string();  // camera: identity extrinsic, Kinect intrinsics
   auto result = recogniser->recognise(frame);
   REQUIRE_MESSAGE(result.ok(), (result.ok() ? "" : result.message()));
+  std::string stages;
+  for (const auto& [stage, ms] : result->stage_ms) stages += " " + stage + " " + std::to_string(ms);
+  MESSAGE("stage ms:" << stages);
   auto library = scene::load_model_library(checked.params.get_path("models"));
   REQUIRE(library.ok());
 
