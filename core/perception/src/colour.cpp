@@ -14,12 +14,18 @@ int word_index(const Hsv& c, const ColourOptions& o) {
   if (c.s < o.grey_saturation) return c.v > o.white_value ? kWhite : kGrey;
   const float h = c.h;
   int hue;
-  if (h < 15.f || h >= 340.f) hue = kRed;
-  else if (h < 40.f) hue = kOrange;
-  else if (h < 70.f) hue = kYellow;
-  else if (h < 170.f) hue = kGreen;
-  else if (h < 260.f) hue = kBlue;
-  else hue = kPurple;
+  if (h < 15.f || h >= 340.f)
+    hue = kRed;
+  else if (h < 40.f)
+    hue = kOrange;
+  else if (h < 70.f)
+    hue = kYellow;
+  else if (h < 170.f)
+    hue = kGreen;
+  else if (h < 260.f)
+    hue = kBlue;
+  else
+    hue = kPurple;
   if ((hue == kOrange || hue == kYellow) && c.v < o.brown_value) return kBrown;
   if ((hue == kRed || hue == kPurple) && c.s < o.pink_saturation && c.v > o.pink_value)
     return kPink;
@@ -46,9 +52,12 @@ Hsv to_hsv(std::uint8_t r8, std::uint8_t g8, std::uint8_t b8) {
   out.s = mx > 0.f ? delta / mx : 0.f;
   if (delta <= 0.f) return out;
   float h;
-  if (mx == r) h = 60.f * std::fmod((g - b) / delta, 6.f);
-  else if (mx == g) h = 60.f * ((b - r) / delta + 2.f);
-  else h = 60.f * ((r - g) / delta + 4.f);
+  if (mx == r)
+    h = 60.f * std::fmod((g - b) / delta, 6.f);
+  else if (mx == g)
+    h = 60.f * ((b - r) / delta + 2.f);
+  else
+    h = 60.f * ((r - g) / delta + 4.f);
   if (h < 0.f) h += 360.f;
   out.h = h;
   return out;
@@ -66,9 +75,8 @@ Lab to_lab(std::uint8_t r8, std::uint8_t g8, std::uint8_t b8) {
 }
 
 const std::vector<std::string>& colour_words() {
-  static const std::vector<std::string> words{"red",    "orange", "yellow", "green",
-                                              "blue",   "purple", "pink",   "brown",
-                                              "white",  "grey",   "black"};
+  static const std::vector<std::string> words{"red",  "orange", "yellow", "green", "blue", "purple",
+                                              "pink", "brown",  "white",  "grey",  "black"};
   return words;
 }
 
@@ -148,7 +156,8 @@ double histogram_distance(const std::vector<float>& a, const std::vector<float>&
       }
     return out;
   };
-  const bool layout_ok = static_cast<std::size_t>(o.hue_bins * o.sat_bins + o.grey_bins) == a.size();
+  const bool layout_ok =
+      static_cast<std::size_t>(o.hue_bins * o.sat_bins + o.grey_bins) == a.size();
   const std::vector<float> sa = layout_ok ? smooth(a) : a, sb = layout_ok ? smooth(b) : b;
   double bc = 0.0, na = 0.0, nb = 0.0;
   for (std::size_t i = 0; i < sa.size(); ++i) {

@@ -64,8 +64,7 @@ SceneScore score_scene(const SemanticMap& recognised, const SemanticMap& truth,
   std::vector<Pair> pairs;
   for (std::size_t t = 0; t < targets.size(); ++t)
     for (std::size_t r = 0; r < found.size(); ++r) {
-      const double d =
-          (found[r]->pose.translation() - targets[t]->pose.translation()).norm();
+      const double d = (found[r]->pose.translation() - targets[t]->pose.translation()).norm();
       if (d <= options.max_distance && agrees(*found[r], *targets[t], options))
         pairs.push_back({d, t, r});
     }
@@ -170,7 +169,8 @@ DatasetSummary DatasetAccumulator::summary() const {
     s.mean_ms = std::accumulate(t.begin(), t.end(), 0.0) / t.size();
     s.median_ms = t.size() % 2 ? t[t.size() / 2] : 0.5 * (t[t.size() / 2 - 1] + t[t.size() / 2]);
     s.max_ms = t.back();
-    for (const auto& [stage, sum] : stage_sums_) s.mean_stage_ms.emplace_back(stage, sum / t.size());
+    for (const auto& [stage, sum] : stage_sums_)
+      s.mean_stage_ms.emplace_back(stage, sum / t.size());
   }
   return s;
 }

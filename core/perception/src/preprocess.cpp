@@ -1,16 +1,15 @@
 #include "sortcell/perception/preprocess.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <numeric>
-#include <random>
-
-#include <Eigen/Eigenvalues>
-
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
 
 namespace sortcell::perception {
 namespace {
@@ -25,7 +24,9 @@ pcl::IndicesPtr share(const Indices& indices) { return std::make_shared<Indices>
 
 // A non-owning pointer for PCL's filters, which want shared pointers: no copy of
 // a 640x480 frame per call. Valid while `cloud` is.
-Cloud::ConstPtr borrow(const Cloud& cloud) { return {&cloud, [](const Cloud*) {}}; }
+Cloud::ConstPtr borrow(const Cloud& cloud) {
+  return {&cloud, [](const Cloud*) {}};
+}
 
 // Least-squares plane through the points (smallest eigenvector of the covariance).
 Eigen::Vector4d fit_least_squares(const Cloud& cloud, const Indices& indices,
@@ -161,8 +162,7 @@ Cloud::Ptr voxel_grid(const Cloud& cloud, const Indices& indices, double leaf) {
   return out;
 }
 
-Indices remove_outliers(const Cloud& cloud, const Indices& indices, int mean_k,
-                        double stddev_mul) {
+Indices remove_outliers(const Cloud& cloud, const Indices& indices, int mean_k, double stddev_mul) {
   if (static_cast<int>(indices.size()) <= mean_k) return indices;
   pcl::StatisticalOutlierRemoval<pcl::PointXYZRGBA> sor;
   sor.setInputCloud(borrow(cloud));

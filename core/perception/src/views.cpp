@@ -6,8 +6,8 @@
 
 namespace sortcell::perception {
 
-std::vector<Eigen::Isometry3d> view_poses(const Eigen::Vector3d& centre, int count,
-                                          double distance, double min_elevation_deg) {
+std::vector<Eigen::Isometry3d> view_poses(const Eigen::Vector3d& centre, int count, double distance,
+                                          double min_elevation_deg) {
   std::vector<Eigen::Isometry3d> poses;
   const double min_z = std::sin(std::clamp(min_elevation_deg, -90.0, 90.0) * M_PI / 180.0);
   const double golden = M_PI * (3.0 - std::sqrt(5.0));
@@ -17,8 +17,8 @@ std::vector<Eigen::Isometry3d> view_poses(const Eigen::Vector3d& centre, int cou
     const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
     const Eigen::Vector3d d(r * std::cos(golden * i), r * std::sin(golden * i), z);
     const Eigen::Vector3d forward = -d;  // the optical axis looks at the centre
-    Eigen::Vector3d up = std::abs(forward.z()) > 0.99 ? Eigen::Vector3d::UnitX()
-                                                      : Eigen::Vector3d::UnitZ();
+    Eigen::Vector3d up =
+        std::abs(forward.z()) > 0.99 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
     const Eigen::Vector3d x = forward.cross(up).normalized();  // image right
     const Eigen::Vector3d y = forward.cross(x).normalized();   // image down
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();

@@ -29,9 +29,9 @@ TEST_CASE("colour words of shaded patches") {
     std::uint8_t r, g, b;
     const char* word;
   };
-  for (const Case& c : {Case{200, 30, 30, "red"}, Case{90, 190, 40, "green"},
-                        Case{240, 220, 40, "yellow"}, Case{250, 140, 20, "orange"},
-                        Case{110, 40, 140, "purple"}, Case{245, 245, 245, "white"}}) {
+  for (const Case& c :
+       {Case{200, 30, 30, "red"}, Case{90, 190, 40, "green"}, Case{240, 220, 40, "yellow"},
+        Case{250, 140, 20, "orange"}, Case{110, 40, 140, "purple"}, Case{245, 245, 245, "white"}}) {
     const auto cloud = patch(c.r, c.g, c.b);
     const ColourEstimate e = measure_colour(cloud, all(cloud));
     CAPTURE(c.word);

@@ -21,10 +21,11 @@ SceneObject object(const std::string& name, const std::string& colour, double x,
 TEST_CASE("accurate, missed, false and unknown are counted as defined") {
   SemanticMap truth, found;
   truth.objects = {object("apple", "red", 0.5, 0.0), object("apple", "green", 0.6, 0.1),
-                   object("banana", "yellow", 0.4, -0.2), object("basket", "", 0.35, 0.65, "container"),
+                   object("banana", "yellow", 0.4, -0.2),
+                   object("basket", "", 0.35, 0.65, "container"),
                    object("mug", "white", 0.7, -0.3, "distractor")};
-  found.objects = {object("apple", "red", 0.505, 0.0),     // accurate (5 mm)
-                   object("apple", "red", 0.6, 0.1),       // wrong colour: false, truth missed
+  found.objects = {object("apple", "red", 0.505, 0.0),      // accurate (5 mm)
+                   object("apple", "red", 0.6, 0.1),        // wrong colour: false, truth missed
                    object("banana", "yellow", 0.45, -0.2),  // 5 cm away: false + missed
                    object("unknown", "white", 0.7, -0.3, "unknown"),
                    object("basket", "", 0.35, 0.65, "container")};

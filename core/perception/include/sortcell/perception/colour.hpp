@@ -28,11 +28,11 @@ Lab to_lab(std::uint8_t r, std::uint8_t g, std::uint8_t b);
 
 // Thresholds of the colour words, in HSV.
 struct ColourOptions {
-  float black_value = 0.12f;        // v below: black
-  float grey_saturation = 0.18f;    // s below: achromatic (white, grey or black)
-  float white_value = 0.70f;        // achromatic with v above: white
-  float brown_value = 0.45f;        // orange/yellow hue darker than this: brown
-  float pink_saturation = 0.45f;    // red/purple hue paler than this and bright: pink
+  float black_value = 0.12f;      // v below: black
+  float grey_saturation = 0.18f;  // s below: achromatic (white, grey or black)
+  float white_value = 0.70f;      // achromatic with v above: white
+  float brown_value = 0.45f;      // orange/yellow hue darker than this: brown
+  float pink_saturation = 0.45f;  // red/purple hue paler than this and bright: pink
   float pink_value = 0.65f;
 };
 
@@ -45,10 +45,10 @@ std::string colour_word(const Hsv& hsv, const ColourOptions& options = {});
 // share of the points that voted for it, the mean CIELAB colour and the share of
 // votes per word (same order as colour_words()).
 struct ColourEstimate {
-  std::string word;           // empty when there were no points
-  double confidence = 0.0;    // share of the votes of `word`, 0..1
+  std::string word;         // empty when there were no points
+  double confidence = 0.0;  // share of the votes of `word`, 0..1
   Lab mean_lab;
-  std::vector<float> votes;   // per word of colour_words(), sums to 1
+  std::vector<float> votes;  // per word of colour_words(), sums to 1
 };
 ColourEstimate measure_colour(const Cloud& cloud, const Indices& indices,
                               const ColourOptions& options = {});

@@ -4,43 +4,42 @@
 // equals the truth's and its centre lies within `max_distance`.
 #pragma once
 
+#include <Eigen/Core>
 #include <optional>
 #include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
-
 #include "sortcell/types.hpp"
 
 namespace sortcell::perception {
 
 struct EvalOptions {
-  double max_distance = 0.02;                         // m, centre to centre
-  std::set<std::string> colour_checked{"apple"};      // names whose colour must match
+  double max_distance = 0.02;                     // m, centre to centre
+  std::set<std::string> colour_checked{"apple"};  // names whose colour must match
   // Models (ids or names) whose rotation is not reported: rotationally symmetric or
   // nearly so. Rotation errors are given for the others (banana, pear, milk carton...).
-  std::set<std::string> symmetric{"apple", "orange", "lemon", "peach", "plum", "strawberry",
-                                  "carambola", "013_apple", "017_orange", "014_lemon",
-                                  "015_peach", "018_plum", "012_strawberry"};
+  std::set<std::string> symmetric{
+      "apple",     "orange",     "lemon",     "peach",     "plum",     "strawberry",    "carambola",
+      "013_apple", "017_orange", "014_lemon", "015_peach", "018_plum", "012_strawberry"};
 };
 
 // One truth object found accurately.
 struct ObjectError {
   std::string name;
   Eigen::Vector3d position_error = Eigen::Vector3d::Zero();  // recognised - truth (m)
-  double size_error = 0.0;                 // RMS over the sorted extents (m)
-  std::optional<double> rotation_deg;      // non-symmetric models only
+  double size_error = 0.0;                                   // RMS over the sorted extents (m)
+  std::optional<double> rotation_deg;                        // non-symmetric models only
 };
 
 struct SceneScore {
-  int truth = 0;            // truth objects that count (not containers, not distractors)
-  int distractors = 0;      // truth objects of category "distractor"
+  int truth = 0;        // truth objects that count (not containers, not distractors)
+  int distractors = 0;  // truth objects of category "distractor"
   int accurate = 0;
-  int missed = 0;           // truth objects without an accurate recognition
-  int false_positives = 0;  // named recognitions that match no truth object accurately
-  int unknown = 0;          // recognitions reported as "unknown"
+  int missed = 0;             // truth objects without an accurate recognition
+  int false_positives = 0;    // named recognitions that match no truth object accurately
+  int unknown = 0;            // recognitions reported as "unknown"
   int distractors_named = 0;  // distractors reported with a fruit name (counted false too)
   std::vector<ObjectError> errors;
   std::vector<std::string> notes;  // one line per miss or false recognition, for --verbose

@@ -4,11 +4,11 @@
 // its image grid until the last step that needs it.
 #pragma once
 
-#include <cstdint>
-#include <vector>
+#include <pcl/types.h>
 
 #include <Eigen/Geometry>
-#include <pcl/types.h>
+#include <cstdint>
+#include <vector>
 
 #include "sortcell/result.hpp"
 #include "sortcell/types.hpp"
@@ -39,12 +39,12 @@ Indices finite_points(const Cloud& cloud);
 Indices crop(const Cloud& cloud, const WorkArea& area);
 
 struct PlaneOptions {
-  double distance = 0.008;                 // inlier distance to the plane (m)
-  int max_iterations = 200;                // RANSAC iterations
+  double distance = 0.008;                          // inlier distance to the plane (m)
+  int max_iterations = 200;                         // RANSAC iterations
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // expected normal (robot up)
-  double max_tilt_deg = 15.0;              // allowed angle between normal and axis; <=0: any plane
-  double min_inlier_fraction = 0.10;       // of the given points, else "no plane"
-  std::uint32_t seed = 42;                 // RANSAC seed: deterministic results
+  double max_tilt_deg = 15.0;         // allowed angle between normal and axis; <=0: any plane
+  double min_inlier_fraction = 0.10;  // of the given points, else "no plane"
+  std::uint32_t seed = 42;            // RANSAC seed: deterministic results
 };
 
 // A plane n.p + d = 0 with |n| = 1 and n oriented along `axis` (pointing up).
@@ -69,14 +69,13 @@ Cloud::Ptr voxel_grid(const Cloud& cloud, const Indices& indices, double leaf);
 
 // Statistical outlier removal: drops points whose mean distance to their k nearest
 // neighbours exceeds the global mean by more than stddev_mul standard deviations.
-Indices remove_outliers(const Cloud& cloud, const Indices& indices, int mean_k,
-                        double stddev_mul);
+Indices remove_outliers(const Cloud& cloud, const Indices& indices, int mean_k, double stddev_mul);
 
 struct ClusterOptions {
-  double tolerance = 0.008;   // largest gap between neighbouring points of one cluster (m)
-  int pixel_radius = 2;       // organised clusters: neighbourhood on the image grid (pixels)
-  int min_size = 30;          // clusters with fewer points are dropped
-  int max_size = 200000;      // clusters with more points are dropped
+  double tolerance = 0.008;  // largest gap between neighbouring points of one cluster (m)
+  int pixel_radius = 2;      // organised clusters: neighbourhood on the image grid (pixels)
+  int min_size = 30;         // clusters with fewer points are dropped
+  int max_size = 200000;     // clusters with more points are dropped
 };
 
 // Connected components on the image grid of an organised cloud: two selected pixels
