@@ -8,6 +8,7 @@ add_executable(sortcell
   cmd_program.cpp
   cmd_parse.cpp
   cmd_eval_commands.cpp
+  cmd_model.cpp
   cmd_synth.cpp
   cmd_recognise.cpp
   cmd_eval.cpp

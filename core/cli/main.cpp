@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   add_synth_command(app);
   add_parse_command(app);
   add_eval_commands_command(app);
+  add_model_command(app);
   add_recognise_command(app);
   add_eval_command(app);
   add_listen_command(app);
