@@ -1,5 +1,6 @@
 add_executable(sortcell
   main.cpp
+  cmd_eval_speech.cpp
   cmd_listen.cpp
   cmd_say.cpp
   cli_support.cpp

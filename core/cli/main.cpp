@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   add_eval_command(app);
   add_listen_command(app);
   add_say_command(app);
+  add_eval_speech_command(app);
 
   try {
     app.parse(argc, argv);
