@@ -112,7 +112,8 @@ class Compiler {
 
   bool need_arm(const Instruction& ins) {
     if (arm_ && current_) return true;
-    error(ins, arm_ ? "motion before INIT" : "this cell has no arm: " + ins.text + " needs kinematics");
+    error(ins,
+          arm_ ? "motion before INIT" : "this cell has no arm: " + ins.text + " needs kinematics");
     return false;
   }
 
@@ -134,9 +135,15 @@ class Compiler {
         add(std::move(r));
         return;
       }
-      case K::Begin: add(row(kCheckBegin, ins)); return;
-      case K::End: add(row(kCheckEnd, ins)); return;
-      case K::Pause: add(row(kCheckPause, ins)); return;
+      case K::Begin:
+        add(row(kCheckBegin, ins));
+        return;
+      case K::End:
+        add(row(kCheckEnd, ins));
+        return;
+      case K::Pause:
+        add(row(kCheckPause, ins));
+        return;
       case K::Timer: {
         MatrixRow r = row(kCheckTimer, ins);
         r.duration = ins.seconds;
@@ -153,16 +160,18 @@ class Compiler {
       case K::MoveJ: {
         if (!need_arm(ins)) return;
         if (ins.joints.size() != limits_.size()) {
-          error(ins, "MOVEJ: the arm has " + std::to_string(limits_.size()) + " joints", ins.column);
+          error(ins, "MOVEJ: the arm has " + std::to_string(limits_.size()) + " joints",
+                ins.column);
           return;
         }
         for (std::size_t i = 0; i < limits_.size(); ++i) {
           if (ins.joints[i] < limits_[i].lower || ins.joints[i] > limits_[i].upper) {
             char buf[160];
-            std::snprintf(buf, sizeof buf,
-                          "MOVEJ: joint %zu (%s) at %.1f degrees is beyond its limits (%.1f to %.1f)",
-                          i + 1, limits_[i].name.c_str(), ins.joints[i] * 180 / M_PI,
-                          limits_[i].lower * 180 / M_PI, limits_[i].upper * 180 / M_PI);
+            std::snprintf(
+                buf, sizeof buf,
+                "MOVEJ: joint %zu (%s) at %.1f degrees is beyond its limits (%.1f to %.1f)", i + 1,
+                limits_[i].name.c_str(), ins.joints[i] * 180 / M_PI, limits_[i].lower * 180 / M_PI,
+                limits_[i].upper * 180 / M_PI);
             error(ins, buf, ins.column);
             return;
           }
@@ -210,7 +219,8 @@ class Compiler {
       MatrixRow r = row(kCheckMove, ins);
       const double s = k == n ? 1.0 : p.at(p.T * k / n);
       r.joints.resize(start.size());
-      for (std::size_t i = 0; i < start.size(); ++i) r.joints[i] = start[i] + s * (target[i] - start[i]);
+      for (std::size_t i = 0; i < start.size(); ++i)
+        r.joints[i] = start[i] + s * (target[i] - start[i]);
       if (k == n) r.joints = target;
       r.duration = p.T / n;
       if (!add(std::move(r))) return;
@@ -227,12 +237,14 @@ class Compiler {
     const double turn = qa.angularDistance(qb);
     double speed = ins.speed.value_or(options_.linear_speed);
     for (int attempt = 0; attempt < 6; ++attempt) {
-      const Profile p = synchronised({length, turn}, {speed, options_.angular_speed * speed / options_.linear_speed},
-                                     {options_.linear_acceleration, options_.angular_acceleration});
+      const Profile p = synchronised(
+          {length, turn}, {speed, options_.angular_speed * speed / options_.linear_speed},
+          {options_.linear_acceleration, options_.angular_acceleration});
       int n = static_cast<int>(std::ceil(p.T / options_.row_time - 1e-9));
       n = std::max({n, 1, static_cast<int>(std::ceil(length / options_.line_step - 1e-9)),
                     static_cast<int>(std::ceil(turn / 0.05 - 1e-9))});
-      if (static_cast<std::size_t>(n) > options_.max_rows) n = static_cast<int>(options_.max_rows) + 1;
+      if (static_cast<std::size_t>(n) > options_.max_rows)
+        n = static_cast<int>(options_.max_rows) + 1;
       const double dt = p.T > 0 ? p.T / n : 0.0;
       std::vector<MatrixRow> rows;
       rows.reserve(n);
@@ -246,16 +258,20 @@ class Compiler {
         if (k == n) pose = to;
         auto q = arm_->inverse(pose, previous);
         if (!q) {
-          error(ins, "MOVEL: the line to " + kinematics::format_point(ins.point) + " leaves the reach of the arm: " +
-                         q.message(), ins.column);
+          error(ins,
+                "MOVEL: the line to " + kinematics::format_point(ins.point) +
+                    " leaves the reach of the arm: " + q.message(),
+                ins.column);
           return;
         }
         for (std::size_t i = 0; i < q->size(); ++i) {
           const double jump = std::abs((*q)[i] - previous[i]);
           if (jump > kMaxRowJump) {
-            error(ins, "MOVEL: on the line to " + kinematics::format_point(ins.point) + ", near " +
-                           kinematics::format_point(pose.translation()) + ", joint " + std::to_string(i + 1) +
-                           " would have to turn abruptly (a singularity or joint limit); use MOVEP",
+            error(ins,
+                  "MOVEL: on the line to " + kinematics::format_point(ins.point) + ", near " +
+                      kinematics::format_point(pose.translation()) + ", joint " +
+                      std::to_string(i + 1) +
+                      " would have to turn abruptly (a singularity or joint limit); use MOVEP",
                   ins.column);
             return;
           }

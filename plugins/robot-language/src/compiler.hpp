@@ -24,7 +24,7 @@ struct CompileOptions {
   double hand_time = 0.5;             // s a HAND row takes
   std::size_t max_rows = 200000;
   Eigen::Vector3d home{0.3, 0.0, 0.6};  // INIT takes the arm here, gripper down
-  std::vector<double> home_seed;      // rad; IK seed for home (empty: middle of the limits)
+  std::vector<double> home_seed;        // rad; IK seed for home (empty: middle of the limits)
 };
 
 // Errors hold every diagnostic, one `FILE:LINE:COL: error: ...` a line.

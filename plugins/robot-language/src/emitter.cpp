@@ -48,8 +48,7 @@ std::string emit_program(const Intention& in) {
   out << "# sortcell program: " << in.tasks.size() << " pick-and-place task"
       << (in.tasks.size() == 1 ? "" : "s") << ", written by the robot-language backend\n"
       << "# Metres in the robot base frame (x forward, y left, z up), YAW in degrees;\n"
-      << "# the gripper points down. Travel at z = " << fixed3(in.safe_height)
-      << " m.\n";
+      << "# the gripper points down. Travel at z = " << fixed3(in.safe_height) << " m.\n";
   out << "CREAT P0\nSET P0 " << position(in.home, 0.0) << "  # home\n";
   int k = 0;
   for (const auto& task : in.tasks) {
@@ -59,16 +58,17 @@ std::string emit_program(const Intention& in) {
     const Eigen::Vector3d above_object(task.grasp.x(), task.grasp.y(), travel);
     const Eigen::Vector3d above_place(task.place.x(), task.place.y(), travel);
     // Place with the gripper turned as far as the arm turns, so its wrist need not roll.
-    const double place_yaw = std::remainder(
-        task.yaw + std::atan2(task.place.y(), task.place.x()) - std::atan2(task.grasp.y(), task.grasp.x()),
-        2 * M_PI);
+    const double place_yaw = std::remainder(task.yaw + std::atan2(task.place.y(), task.place.x()) -
+                                                std::atan2(task.grasp.y(), task.grasp.x()),
+                                            2 * M_PI);
     out << "# task " << k << ": " << clean(task.label) << " (object " << task.object_id << ") -> "
         << clean(task.destination) << "\n";
     out << "CREAT P" << b + 1 << "\nSET P" << b + 1 << " " << position(task.grasp, task.yaw)
         << "  # grasp\n";
     if ((task.approach - task.grasp).head<2>().norm() < 1e-6) {
       out << "CREAT P" << b + 2 << "\nSET P" << b + 2 << " P" << b + 1 << "\nADD P" << b + 2
-          << " Z " << fixed3(task.approach.z() - task.grasp.z()) << "  # approach, above the grasp\n";
+          << " Z " << fixed3(task.approach.z() - task.grasp.z())
+          << "  # approach, above the grasp\n";
     } else {
       out << "CREAT P" << b + 2 << "\nSET P" << b + 2 << " " << position(task.approach, task.yaw)
           << "  # approach\n";

@@ -57,7 +57,7 @@ void classify_word(Token& t) {
   bool numbered = t.text.size() >= 2 && t.text.size() <= 7;
   for (std::size_t i = 1; numbered && i < t.text.size(); ++i) numbered = is_digit(t.text[i]);
   if (numbered && (kind == 'B' || kind == 'I' || kind == 'P' || kind == 'J')) {
-    t.type = kind == 'B' ? TokenType::B
+    t.type = kind == 'B'   ? TokenType::B
              : kind == 'I' ? TokenType::I
              : kind == 'P' ? TokenType::P
                            : TokenType::J;
@@ -79,7 +79,8 @@ void classify_number(Token& t) {
       ++dots;
     } else {
       t.type = TokenType::Invalid;
-      t.problem = "bad number '" + std::string(s) + "': a number has only digits, one '.' and a sign";
+      t.problem =
+          "bad number '" + std::string(s) + "': a number has only digits, one '.' and a sign";
       return;
     }
   }
@@ -103,12 +104,18 @@ void classify_number(Token& t) {
 
 const char* describe(TokenType type) {
   switch (type) {
-    case TokenType::EndFile: return "end of file";
-    case TokenType::EndLine: return "end of line";
-    case TokenType::Invalid: return "invalid word";
-    case TokenType::Id: return "identifier";
-    case TokenType::Num: return "number";
-    default: break;
+    case TokenType::EndFile:
+      return "end of file";
+    case TokenType::EndLine:
+      return "end of line";
+    case TokenType::Invalid:
+      return "invalid word";
+    case TokenType::Id:
+      return "identifier";
+    case TokenType::Num:
+      return "number";
+    default:
+      break;
   }
   for (const auto& k : kKeywords) {
     if (k.type == type) return k.word;
@@ -190,8 +197,8 @@ std::vector<Token> lex_line(std::string_view line) {
   }
   Token end;
   end.type = TokenType::EndLine;
-  end.column = tokens.empty() ? 1
-                              : tokens.back().column + static_cast<int>(tokens.back().text.size());
+  end.column =
+      tokens.empty() ? 1 : tokens.back().column + static_cast<int>(tokens.back().text.size());
   tokens.push_back(end);
   return tokens;
 }

@@ -24,41 +24,63 @@ struct Variable {
   TokenType kind = TokenType::I;
   bool set = false;
   int created_line = 0;
-  long long scalar = 0;                        // B, I
+  long long scalar = 0;                             // B, I
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // P
-  double yaw = 0.0;                            // P (rad)
-  std::vector<double> joints;                  // J (rad)
+  double yaw = 0.0;                                 // P (rad)
+  std::vector<double> joints;                       // J (rad)
 };
 
 const char* kind_phrase(TokenType kind) {
   switch (kind) {
-    case TokenType::B: return "a byte";
-    case TokenType::I: return "an integer";
-    case TokenType::P: return "a position";
-    case TokenType::J: return "a joint position";
-    default: return "?";
+    case TokenType::B:
+      return "a byte";
+    case TokenType::I:
+      return "an integer";
+    case TokenType::P:
+      return "a position";
+    case TokenType::J:
+      return "a joint position";
+    default:
+      return "?";
   }
 }
 
 const char* usage(TokenType command) {
   switch (command) {
-    case TokenType::Init: return "INIT";
-    case TokenType::Begin: return "BEGIN";
-    case TokenType::End: return "END";
-    case TokenType::Pause: return "PAUSE";
-    case TokenType::Timer: return "TIMER seconds | TIMER I1";
-    case TokenType::Hand: return "HAND ON | HAND OFF";
-    case TokenType::MoveP: return "MOVEP P1 [V percent] | MOVEP X x Y y Z z [YAW deg] [V percent]";
-    case TokenType::MoveL: return "MOVEL P1 [V m/s] | MOVEL X x Y y Z z [YAW deg] [V m/s]";
-    case TokenType::MoveJ: return "MOVEJ J1 [V percent] | MOVEJ q1 q2 ... (degrees) [V percent]";
-    case TokenType::Creat: return "CREAT B1 | CREAT I1 | CREAT P1 | CREAT J1";
-    case TokenType::Set: return "SET var value (SET I1 5, SET P1 X x Y y Z z [YAW deg], SET P2 P1)";
-    case TokenType::Clear: return "CLEAR var";
-    case TokenType::Add: return "ADD var value (ADD I1 2, ADD P1 Z 0.1, ADD P1 P2)";
-    case TokenType::Sub: return "SUB var value (SUB I1 2, SUB P1 Z 0.1, SUB P1 P2)";
-    case TokenType::Inc: return "INC I1 | INC B1";
-    case TokenType::Dec: return "DEC I1 | DEC B1";
-    default: return "";
+    case TokenType::Init:
+      return "INIT";
+    case TokenType::Begin:
+      return "BEGIN";
+    case TokenType::End:
+      return "END";
+    case TokenType::Pause:
+      return "PAUSE";
+    case TokenType::Timer:
+      return "TIMER seconds | TIMER I1";
+    case TokenType::Hand:
+      return "HAND ON | HAND OFF";
+    case TokenType::MoveP:
+      return "MOVEP P1 [V percent] | MOVEP X x Y y Z z [YAW deg] [V percent]";
+    case TokenType::MoveL:
+      return "MOVEL P1 [V m/s] | MOVEL X x Y y Z z [YAW deg] [V m/s]";
+    case TokenType::MoveJ:
+      return "MOVEJ J1 [V percent] | MOVEJ q1 q2 ... (degrees) [V percent]";
+    case TokenType::Creat:
+      return "CREAT B1 | CREAT I1 | CREAT P1 | CREAT J1";
+    case TokenType::Set:
+      return "SET var value (SET I1 5, SET P1 X x Y y Z z [YAW deg], SET P2 P1)";
+    case TokenType::Clear:
+      return "CLEAR var";
+    case TokenType::Add:
+      return "ADD var value (ADD I1 2, ADD P1 Z 0.1, ADD P1 P2)";
+    case TokenType::Sub:
+      return "SUB var value (SUB I1 2, SUB P1 Z 0.1, SUB P1 P2)";
+    case TokenType::Inc:
+      return "INC I1 | INC B1";
+    case TokenType::Dec:
+      return "DEC I1 | DEC B1";
+    default:
+      return "";
   }
 }
 
@@ -122,9 +144,9 @@ class Parser {
   void report(int line, int column, std::string message) {
     if (stopped_) return;
     if (diagnostics_.size() >= limits_.max_diagnostics) {
-      diagnostics_.push_back({file_, line, column,
-                              "too many errors (" + std::to_string(limits_.max_diagnostics) +
-                                  "); stopping here"});
+      diagnostics_.push_back(
+          {file_, line, column,
+           "too many errors (" + std::to_string(limits_.max_diagnostics) + "); stopping here"});
       stopped_ = true;
       return;
     }
@@ -188,7 +210,8 @@ class Parser {
     }
     auto it = vars_.find({t.type, t.index});
     if (it == vars_.end()) {
-      fail(t, "undefined variable " + var_name(t) + " (create it first: CREAT " + var_name(t) + ")");
+      fail(t,
+           "undefined variable " + var_name(t) + " (create it first: CREAT " + var_name(t) + ")");
     }
     if (need_value && !it->second.set) {
       fail(t, var_name(t) + " has no value yet (created at line " +
@@ -216,11 +239,20 @@ class Parser {
       std::optional<double>* slot = nullptr;
       double bound = limits_.max_coordinate;
       switch (word.type) {
-        case TokenType::X: slot = &c.x; break;
-        case TokenType::Y: slot = &c.y; break;
-        case TokenType::Z: slot = &c.z; break;
-        case TokenType::Yaw: slot = &c.yaw, bound = 360.0; break;
-        default: return c;
+        case TokenType::X:
+          slot = &c.x;
+          break;
+        case TokenType::Y:
+          slot = &c.y;
+          break;
+        case TokenType::Z:
+          slot = &c.z;
+          break;
+        case TokenType::Yaw:
+          slot = &c.yaw, bound = 360.0;
+          break;
+        default:
+          return c;
       }
       next();
       if (*slot) fail(word, std::string(describe(word.type)) + " is given twice");
@@ -228,7 +260,8 @@ class Parser {
       const double v = number(describe(word.type), command);
       if (std::abs(v) > bound) {
         fail(value_token, std::string(describe(word.type)) + " " + std::string(value_token.text) +
-                              " is out of range (at most " + std::to_string(static_cast<int>(bound)) +
+                              " is out of range (at most " +
+                              std::to_string(static_cast<int>(bound)) +
                               (word.type == TokenType::Yaw ? " degrees)" : " m from the base)"));
       }
       *slot = word.type == TokenType::Yaw ? v * kDegree : v;
@@ -238,7 +271,8 @@ class Parser {
   // A full position: a P variable with a value, or X Y Z [YAW] (in any order).
   std::pair<Eigen::Vector3d, double> position(TokenType command) {
     const Token& t = peek();
-    const std::string needs = std::string(describe(command)) + " needs a position (a P variable or X Y Z)";
+    const std::string needs =
+        std::string(describe(command)) + " needs a position (a P variable or X Y Z)";
     if (t.type == TokenType::P) {
       next();
       const Variable& v = lookup(t, true);
@@ -263,7 +297,8 @@ class Parser {
 
   std::vector<double> joint_values(TokenType command) {
     const Token& t = peek();
-    const std::string needs = std::string(describe(command)) + " needs a joint position (a J variable or " +
+    const std::string needs = std::string(describe(command)) +
+                              " needs a joint position (a J variable or " +
                               std::to_string(limits_.joint_count) + " numbers in degrees)";
     if (t.type == TokenType::J) {
       next();
@@ -298,8 +333,9 @@ class Parser {
     const bool linear = command == TokenType::MoveL;
     const double max = linear ? 2.0 : 100.0;
     if (!(v > 0.0) || v > max) {
-      fail(t, std::string("speed V ") + std::string(t.text) + " is out of range: " +
-                  (linear ? "0 < V <= 2 m/s for MOVEL" : "0 < V <= 100 percent of the joint speed"));
+      fail(t,
+           std::string("speed V ") + std::string(t.text) + " is out of range: " +
+               (linear ? "0 < V <= 2 m/s for MOVEL" : "0 < V <= 100 percent of the joint speed"));
     }
     return v;
   }
@@ -307,7 +343,8 @@ class Parser {
   long long integral(const Token& t, const Variable& target) {
     if (t.type == TokenType::Num) {
       if (t.number != std::floor(t.number)) {
-        mismatch(t, "the variable is " + std::string(kind_phrase(target.kind)) + " and needs a whole number");
+        mismatch(t, "the variable is " + std::string(kind_phrase(target.kind)) +
+                        " and needs a whole number");
       }
       return static_cast<long long>(t.number);
     }
@@ -336,11 +373,14 @@ class Parser {
     ins.line = line_;
     ins.text = std::string(line.substr(first.column - 1));
     if (const auto hash = ins.text.find('#'); hash != std::string::npos) ins.text.resize(hash);
-    while (!ins.text.empty() && (ins.text.back() == ' ' || ins.text.back() == '\t')) ins.text.pop_back();
+    while (!ins.text.empty() && (ins.text.back() == ' ' || ins.text.back() == '\t'))
+      ins.text.pop_back();
 
     switch (command) {
       case TokenType::Init:
-        if (phase_ != Phase::BeforeInit) fail(first, "INIT again: the program was initialised at line " + std::to_string(init_line_));
+        if (phase_ != Phase::BeforeInit)
+          fail(first,
+               "INIT again: the program was initialised at line " + std::to_string(init_line_));
         phase_ = Phase::Initialised, init_line_ = line_;
         expect_end(command);
         ins.kind = Instruction::Kind::Init;
@@ -376,7 +416,8 @@ class Parser {
           next();
           s = static_cast<double>(lookup(t, true).scalar);
         } else if (t.type == TokenType::EndLine) {
-          fail(t, std::string("missing operand: TIMER needs a duration (expected ") + usage(command) + ")");
+          fail(t, std::string("missing operand: TIMER needs a duration (expected ") +
+                      usage(command) + ")");
         } else {
           mismatch(t, "TIMER needs a duration in seconds (a number, an I or a B variable)");
         }
@@ -406,7 +447,8 @@ class Parser {
         ins.speed = speed(command);
         expect_end(command);
         in_body(first);
-        ins.kind = command == TokenType::MoveP ? Instruction::Kind::MoveP : Instruction::Kind::MoveL;
+        ins.kind =
+            command == TokenType::MoveP ? Instruction::Kind::MoveP : Instruction::Kind::MoveL;
         ins.point = point, ins.yaw = yaw;
         break;
       }
@@ -421,25 +463,34 @@ class Parser {
       case TokenType::Creat: {
         const Token& t = next();
         if (!is_variable(t.type)) {
-          fail(t, std::string("CREAT expects a variable, found ") + quoted(t) + " (expected " + usage(command) + ")");
+          fail(t, std::string("CREAT expects a variable, found ") + quoted(t) + " (expected " +
+                      usage(command) + ")");
         }
         if (t.index < 0) lookup(t, false);  // reports the missing number
         expect_end(command);
         not_after_end(first);
         auto [it, fresh] = vars_.try_emplace({t.type, t.index});
         if (!fresh) {
-          fail(t, var_name(t) + " is already created (at line " + std::to_string(it->second.created_line) + ")");
+          fail(t, var_name(t) + " is already created (at line " +
+                      std::to_string(it->second.created_line) + ")");
         }
         it->second.kind = t.type;
         it->second.created_line = line_;
         return;
       }
-      case TokenType::Set: set_or_arith(first, command, 0); return;
-      case TokenType::Add: set_or_arith(first, command, +1); return;
-      case TokenType::Sub: set_or_arith(first, command, -1); return;
+      case TokenType::Set:
+        set_or_arith(first, command, 0);
+        return;
+      case TokenType::Add:
+        set_or_arith(first, command, +1);
+        return;
+      case TokenType::Sub:
+        set_or_arith(first, command, -1);
+        return;
       case TokenType::Clear: {
         const Token& t = next();
-        if (!is_variable(t.type)) fail(t, std::string("CLEAR expects a variable, found ") + quoted(t));
+        if (!is_variable(t.type))
+          fail(t, std::string("CLEAR expects a variable, found ") + quoted(t));
         Variable& v = lookup(t, false);
         expect_end(command);
         not_after_end(first);
@@ -451,7 +502,8 @@ class Parser {
       case TokenType::Inc:
       case TokenType::Dec: {
         const Token& t = next();
-        if (t.type == TokenType::EndLine) fail(t, std::string("missing operand (expected ") + usage(command) + ")");
+        if (t.type == TokenType::EndLine)
+          fail(t, std::string("missing operand (expected ") + usage(command) + ")");
         if (t.type != TokenType::I && t.type != TokenType::B) {
           mismatch(t, std::string(describe(command)) + " needs an I or a B variable");
         }
@@ -462,7 +514,8 @@ class Parser {
         return;
       }
       case TokenType::Num:
-        fail(first, "a statement starts with a command, found the number " + std::string(first.text));
+        fail(first,
+             "a statement starts with a command, found the number " + std::string(first.text));
       default:
         if (is_variable(command) || command == TokenType::Id) {
           fail(first, "unknown command '" + std::string(first.text) +
@@ -472,8 +525,9 @@ class Parser {
         fail(first, "a statement cannot start with " + quoted(first));
     }
     if (instructions_.size() >= limits_.max_statements) {
-      report(line_, 1, "the program has more than " + std::to_string(limits_.max_statements) +
-                           " executable statements; split it into smaller programs");
+      report(line_, 1,
+             "the program has more than " + std::to_string(limits_.max_statements) +
+                 " executable statements; split it into smaller programs");
       stopped_ = true;
       return;
     }
@@ -482,8 +536,9 @@ class Parser {
 
   void in_body(const Token& command) const {
     if (phase_ == Phase::Body) return;
-    fail(command, std::string(describe(command.type)) +
-                      (phase_ == Phase::Ended ? " after END" : " outside BEGIN ... END (before BEGIN)"));
+    fail(command,
+         std::string(describe(command.type)) +
+             (phase_ == Phase::Ended ? " after END" : " outside BEGIN ... END (before BEGIN)"));
   }
   void not_after_end(const Token& command) const {
     if (phase_ == Phase::Ended) fail(command, std::string(describe(command.type)) + " after END");
@@ -492,7 +547,8 @@ class Parser {
   // SET (sign 0), ADD (+1), SUB (-1).
   void set_or_arith(const Token& first, TokenType command, int sign) {
     const Token& t = next();
-    if (t.type == TokenType::EndLine) fail(t, std::string("missing operands (expected ") + usage(command) + ")");
+    if (t.type == TokenType::EndLine)
+      fail(t, std::string("missing operands (expected ") + usage(command) + ")");
     if (!is_variable(t.type)) {
       fail(t, std::string(describe(command)) + " expects a variable first, found " + quoted(t) +
                   " (expected " + usage(command) + ")");
@@ -529,7 +585,8 @@ class Parser {
             std::tie(point, yaw) = position(command);
           } else {
             const Coordinates c = coordinates(command);
-            point = v.point + sign * Eigen::Vector3d(c.x.value_or(0), c.y.value_or(0), c.z.value_or(0));
+            point =
+                v.point + sign * Eigen::Vector3d(c.x.value_or(0), c.y.value_or(0), c.z.value_or(0));
             yaw = v.yaw + sign * c.yaw.value_or(0);
           }
         } else {
@@ -571,8 +628,9 @@ class Parser {
         report(last_line_, last_column_, "missing BEGIN ... END: the program has no body");
         break;
       case Phase::Body:
-        report(last_line_, last_column_,
-               "missing END: the BEGIN at line " + std::to_string(begin_line_) + " is never closed");
+        report(
+            last_line_, last_column_,
+            "missing END: the BEGIN at line " + std::to_string(begin_line_) + " is never closed");
         break;
       case Phase::Ended:
         break;

@@ -18,7 +18,8 @@ class RobotLanguage final : public LanguageBackend {
         param_double("linear_speed", 0.2, 0.005, 2.0, "MOVEL speed without V (m/s)"),
         param_double("linear_acceleration", 0.5, 0.01, 10.0, "MOVEL acceleration (m/s^2)"),
         param_double("angular_speed", 1.0, 0.01, 10.0, "MOVEL tool rotation speed (rad/s)"),
-        param_double("angular_acceleration", 2.0, 0.01, 50.0, "MOVEL tool rotation acceleration (rad/s^2)"),
+        param_double("angular_acceleration", 2.0, 0.01, 50.0,
+                     "MOVEL tool rotation acceleration (rad/s^2)"),
         param_double("line_step", 0.01, 0.0005, 0.2, "MOVEL: most metres between two rows"),
         param_double("hand_time", 0.5, 0.0, 10.0, "seconds a HAND row takes"),
         param_int("max_rows", 200000, 10, 10000000, "largest execution matrix compiled"),
@@ -52,7 +53,8 @@ class RobotLanguage final : public LanguageBackend {
     for (const auto& t : intention.tasks) {
       for (const auto* p : {&t.approach, &t.grasp, &t.place_above, &t.place}) {
         if (!p->allFinite()) {
-          return make_error("the intention for the " + t.label + " holds a point that is not a number");
+          return make_error("the intention for the " + t.label +
+                            " holds a point that is not a number");
         }
       }
     }

@@ -123,7 +123,8 @@ TEST_CASE("MOVEL rows stay on the line, MOVEP and MOVEJ rows follow a trapezoid"
   for (const auto& row : m->rows) {
     if (row.source_line == 6 && last) {
       double d = 0;
-      for (std::size_t i = 0; i < row.joints.size(); ++i) d = std::max(d, std::abs(row.joints[i] - last->joints[i]));
+      for (std::size_t i = 0; i < row.joints.size(); ++i)
+        d = std::max(d, std::abs(row.joints[i] - last->joints[i]));
       speeds.push_back(d / row.duration);
     }
     last = &row;
@@ -144,12 +145,14 @@ TEST_CASE("unreachable targets are refused with their coordinates and position")
 
   auto j = compile_source("INIT\nBEGIN\nMOVEJ 0 150 0 0 0 0\nEND\n", "t.rl", &arm(), options());
   REQUIRE_FALSE(j.ok());
-  CHECK(j.message().find("t.rl:3:7: error: MOVEJ: joint 2 (joint_2) at 150.0 degrees is beyond its limits") !=
+  CHECK(j.message().find(
+            "t.rl:3:7: error: MOVEJ: joint 2 (joint_2) at 150.0 degrees is beyond its limits") !=
         std::string::npos);
 }
 
 TEST_CASE("no arm, row cap") {
-  auto none = compile_source("INIT\nBEGIN\nHAND ON\nMOVEP X 0.5 Y 0 Z 0.2\nEND\n", "t.rl", nullptr, options());
+  auto none = compile_source("INIT\nBEGIN\nHAND ON\nMOVEP X 0.5 Y 0 Z 0.2\nEND\n", "t.rl", nullptr,
+                             options());
   REQUIRE_FALSE(none.ok());
   CHECK(none.message().find("t.rl:4:1: error: this cell has no arm") != std::string::npos);
   auto hands = compile_source("INIT\nBEGIN\nHAND ON\nTIMER 1\nEND\n", "t.rl", nullptr, options());
@@ -158,8 +161,9 @@ TEST_CASE("no arm, row cap") {
 
   CompileOptions small = options();
   small.max_rows = 20;
-  auto capped = compile_source("INIT\nBEGIN\nMOVEP X 0.8 Y 0.4 Z 0.1\nMOVEP X 0.3 Y -0.4 Z 0.1\nEND\n",
-                               "t.rl", &arm(), small);
+  auto capped =
+      compile_source("INIT\nBEGIN\nMOVEP X 0.8 Y 0.4 Z 0.1\nMOVEP X 0.3 Y -0.4 Z 0.1\nEND\n",
+                     "t.rl", &arm(), small);
   REQUIRE_FALSE(capped.ok());
   CHECK(capped.message().find("would exceed 20 rows") != std::string::npos);
 }
@@ -176,7 +180,8 @@ TEST_CASE("an emitted program for two tasks compiles and reaches every passing p
   apple.place = {0.35, 0.65, 0.20};
   apple.place_above = apple.place + Eigen::Vector3d(0, 0, 0.1);
   PickPlaceTask banana = apple;
-  banana.object_id = 5, banana.label = "banana\nwith a line break", banana.destination = "right basket";
+  banana.object_id = 5, banana.label = "banana\nwith a line break",
+  banana.destination = "right basket";
   banana.grasp = {0.70, 0.30, 0.02};
   banana.approach = banana.grasp + Eigen::Vector3d(0, 0, 0.1);
   banana.yaw = 0.6;

@@ -9,7 +9,8 @@
 namespace {
 
 sortcell::Kinematics* default_arm() {
-  static auto arm = sortcell::kinematics::load_arm(SORTCELL_SOURCE_DIR "/configs/arm/sortcell_arm.urdf");
+  static auto arm =
+      sortcell::kinematics::load_arm(SORTCELL_SOURCE_DIR "/configs/arm/sortcell_arm.urdf");
   REQUIRE(arm.ok());
   return arm->get();
 }

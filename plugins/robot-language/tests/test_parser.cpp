@@ -23,9 +23,8 @@ void expect_error(const std::string& source, int line, int column, const std::st
   CHECK(errors[0].line == line);
   CHECK(errors[0].column == column);
   CHECK_MESSAGE(errors[0].message.find(part) != std::string::npos, errors[0].format());
-  CHECK(errors[0].format().rfind("t.rl:" + std::to_string(line) + ":" + std::to_string(column) +
-                                     ": error: ",
-                                 0) == 0);
+  CHECK(errors[0].format().rfind(
+            "t.rl:" + std::to_string(line) + ":" + std::to_string(column) + ": error: ", 0) == 0);
 }
 
 std::string wrap(const std::string& body) { return "INIT\nBEGIN\n" + body + "\nEND\n"; }
