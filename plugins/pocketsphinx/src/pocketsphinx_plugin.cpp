@@ -47,7 +47,7 @@ class PocketSphinxSpeech final : public SpeechIO {
                    "folder of the understanding's lexicons (default: the project's)"),
         param_double("scene_weight", 3.0, 1.0, 100.0,
                      "grammar weight of the scene's own words against other words"),
-        param_double("reject_gap", 0.9, 0.0, 20.0,
+        param_double("reject_gap", 1.5, 0.0, 20.0,
                      "reject when the grammar path is this much worse per frame than free "
                      "phones (natural log)"),
         param_double("gap_scale", 0.25, 0.01, 10.0,
@@ -287,7 +287,7 @@ class PocketSphinxSpeech final : public SpeechIO {
   speech::GrammarOptions grammar_options_;
   speech::VadOptions vad_;
   Vocabulary vocabulary_;
-  double reject_gap_ = 0.9, gap_scale_ = 0.25, timeout_ = 8.0;
+  double reject_gap_ = 1.5, gap_scale_ = 0.25, timeout_ = 8.0;
   std::string speak_to_ = "device";
   std::filesystem::path wav_out_;
   speech::VoiceSettings voice_en_, voice_zh_;
