@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 #include <pcl/common/centroid.h>
+#include <pcl/common/common.h>
 #include <spdlog/spdlog.h>
 
 #include "model_features.hpp"
@@ -93,12 +94,19 @@ struct Hypothesis {
   int inliers = 0;
 };
 
+// The rigid transform of `from` onto `to` and the inliers of the correspondences.
+struct Consensus {
+  Eigen::Matrix4d T;
+  int inliers;
+};
+
 // Correspondence RANSAC with pre-rejection of samples whose edge lengths disagree.
-Hypothesis ransac(const std::vector<Correspondence>& corrs, const Cloud& scene,
-                  const Cloud& model, const Options& o, std::uint32_t seed) {
-  Hypothesis best;
+// Returns up to `o.hypotheses` distinct hypotheses, most inliers first: on smooth,
+// symmetric objects the largest consensus is not always the right pose.
+std::vector<Hypothesis> ransac(const std::vector<Correspondence>& corrs, const Cloud& scene,
+                               const Cloud& model, const Options& o, std::uint32_t seed) {
   const int n = static_cast<int>(corrs.size());
-  if (n < 3) return best;
+  if (n < 3) return {};
   std::vector<Eigen::Vector3d> src(n), dst(n);
   for (int i = 0; i < n; ++i) {
     src[i] = model[corrs[i].model].getVector3fMap().cast<double>();
@@ -112,6 +120,18 @@ Hypothesis ransac(const std::vector<Correspondence>& corrs, const Cloud& scene,
     const double ds = (src[a] - src[b]).norm(), dd = (dst[a] - dst[b]).norm();
     return std::min(ds, dd) >= min_edge && std::min(ds, dd) >= o.edge_similarity * std::max(ds, dd);
   };
+  auto inliers_of = [&](const Eigen::Matrix4d& T, std::vector<int>* in) {
+    const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+    const Eigen::Vector3d t = T.topRightCorner<3, 1>();
+    int count = 0;
+    for (int c = 0; c < n; ++c) {
+      if ((R * src[c] + t - dst[c]).squaredNorm() >= inlier2) continue;
+      ++count;
+      if (in) in->push_back(c);
+    }
+    return count;
+  };
+  std::vector<Hypothesis> found;
   Eigen::Matrix3d a, b;
   for (int it = 0; it < o.ransac_iterations; ++it) {
     const int i = pick(rng), j = pick(rng), k = pick(rng);
@@ -120,24 +140,71 @@ Hypothesis ransac(const std::vector<Correspondence>& corrs, const Cloud& scene,
     a << src[i], src[j], src[k];
     b << dst[i], dst[j], dst[k];
     const Eigen::Matrix4d T = fit(a, b, false);
-    const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
-    const Eigen::Vector3d t = T.topRightCorner<3, 1>();
-    int inliers = 0;
-    for (int c = 0; c < n; ++c) inliers += (R * src[c] + t - dst[c]).squaredNorm() < inlier2;
-    if (inliers > best.inliers) best = {T, inliers};
+    const int inliers = inliers_of(T, nullptr);
+    if (inliers >= o.min_inliers) found.push_back({T, inliers});
     if (inliers == n) break;
   }
-  if (best.inliers < 3) return best;
-  // Least squares on the inliers of the best sample.
-  const Eigen::Matrix3d R = best.T.topLeftCorner<3, 3>();
-  const Eigen::Vector3d t = best.T.topRightCorner<3, 1>();
-  std::vector<int> in;
-  for (int c = 0; c < n; ++c)
-    if ((R * src[c] + t - dst[c]).squaredNorm() < inlier2) in.push_back(c);
-  Eigen::Matrix3Xd from(3, in.size()), to(3, in.size());
-  for (std::size_t c = 0; c < in.size(); ++c) from.col(c) = src[in[c]], to.col(c) = dst[in[c]];
-  best.T = fit(from, to, false);
+  std::stable_sort(found.begin(), found.end(),
+                   [](const auto& x, const auto& y) { return x.inliers > y.inliers; });
+  // Distinct poses only: a model centre that moved, or a rotation that changed.
+  std::vector<Hypothesis> best;
+  const Eigen::Vector3d centre = std::accumulate(src.begin(), src.end(), Eigen::Vector3d(0, 0, 0)) / n;
+  for (const auto& h : found) {
+    if (static_cast<int>(best.size()) >= o.hypotheses) break;
+    const bool repeated = std::any_of(best.begin(), best.end(), [&](const Hypothesis& other) {
+      const Eigen::Vector3d moved = (h.T * centre.homogeneous()).head<3>() -
+                                    (other.T * centre.homogeneous()).head<3>();
+      const Eigen::AngleAxisd turn(Eigen::Matrix3d(h.T.topLeftCorner<3, 3>().transpose() *
+                                                   other.T.topLeftCorner<3, 3>()));
+      return moved.norm() < o.ransac_inlier_distance && turn.angle() < 0.35;
+    });
+    if (!repeated) best.push_back(h);
+  }
+  // Least squares on the inliers of each.
+  for (auto& h : best) {
+    std::vector<int> in;
+    inliers_of(h.T, &in);
+    Eigen::Matrix3Xd from(3, in.size()), to(3, in.size());
+    for (std::size_t c = 0; c < in.size(); ++c) from.col(c) = src[in[c]], to.col(c) = dst[in[c]];
+    h.T = fit(from, to, false);
+  }
   return best;
+}
+
+// Poses of a model standing upright on the table under a region: the model's
+// bottom on the region's lowest point, its centre behind the visible surface,
+// at evenly spaced turns about z. Table scenes only (robot z up).
+std::vector<Hypothesis> upright_poses(const Cloud& scene, const pcl::Indices& region,
+                                      const Cloud& model, const Eigen::Vector3d& viewpoint,
+                                      const Options& o) {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  double lowest = std::numeric_limits<double>::max();
+  for (int i : region) {
+    centroid += scene[i].getVector3fMap().cast<double>();
+    lowest = std::min(lowest, static_cast<double>(scene[i].z));
+  }
+  centroid /= static_cast<double>(region.size());
+  Eigen::Vector4f lo, hi;
+  pcl::getMinMax3D(model, lo, hi);
+  const Eigen::Vector3d model_centre = (0.5f * (lo + hi)).head<3>().cast<double>();
+  const double radius = 0.25 * ((hi - lo).x() + (hi - lo).y());
+  Eigen::Vector3d away = centroid - viewpoint;
+  away.z() = 0;
+  if (away.norm() > 1e-9) away.normalize();
+  Eigen::Vector3d target = centroid + 0.5 * radius * away;
+  std::vector<Hypothesis> out;
+  for (int k = 0; k < o.upright_hypotheses; ++k) {
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(2.0 * M_PI * k / o.upright_hypotheses, Eigen::Vector3d::UnitZ())
+            .toRotationMatrix();
+    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+    T.topLeftCorner<3, 3>() = R;
+    Eigen::Vector3d t = target - R * model_centre;
+    t.z() = lowest - lo.z();
+    T.topRightCorner<3, 1>() = t;
+    out.push_back({T, 0});
+  }
+  return out;
 }
 
 // ICP of the region's points onto the model (every visible scene point has a
@@ -418,34 +485,39 @@ Result<Output> Pipeline::run(const Cloud& robot_cloud, const Eigen::Vector3d& vi
         log_->debug("region {} ({} points) model '{}': {} correspondences", r, region.size(),
                     models_[m].id, usable.size());
         if (static_cast<int>(usable.size()) < std::max(3, o.min_correspondences)) continue;
-        Hypothesis h;
+        std::vector<Hypothesis> hypotheses;
         {
           StageTimer timer(t_hypotheses);
           const std::uint32_t seed =
               o.seed + 7919u * static_cast<std::uint32_t>(r) + 104729u * static_cast<std::uint32_t>(m) +
               15485863u * static_cast<std::uint32_t>(instance);
-          h = ransac(usable, *scene, *features_[m]->cloud, o, seed);
+          hypotheses = ransac(usable, *scene, *features_[m]->cloud, o, seed);
+          if (o.upright_hypotheses > 0) {
+            auto upright = upright_poses(*scene, free, *features_[m]->cloud, viewpoint, o);
+            hypotheses.insert(hypotheses.end(), upright.begin(), upright.end());
+          }
         }
-        if (h.inliers < o.min_inliers) continue;
-        Eigen::Matrix4d T;
-        {
-          StageTimer timer(t_refine);
-          T = refine(*scene, free, *features_[m], h.T, o);
+        for (const Hypothesis& h : hypotheses) {
+          Eigen::Matrix4d T;
+          {
+            StageTimer timer(t_refine);
+            T = refine(*scene, free, *features_[m], h.T, o);
+          }
+          StageTimer timer(t_verify);
+          Verdict v = verify(*scene, scene_tree, region, claimed, *features_[m], T, viewpoint, o);
+          log_->debug("region {} model '{}': {} of {} correspondences, support {:.2f}, visible "
+                      "{:.2f}, colour {:.2f}, fitness {:.2f}, overlap {:.2f}",
+                      r, models_[m].id, h.inliers, usable.size(), v.support, v.visible, v.colour,
+                      v.fitness, v.overlap);
+          if (v.visible < o.min_visible || v.fitness < o.min_fitness || v.overlap > o.max_overlap)
+            continue;
+          // Support is judged on the points still free, so a second instance counts.
+          const double free_support =
+              (v.support * static_cast<double>(region.size()) * (1.0 - v.overlap)) /
+              static_cast<double>(free.size());
+          if (free_support < o.min_support) continue;
+          if (!best || v.fitness > best->verdict.fitness) best = Candidate{m, T, std::move(v)};
         }
-        StageTimer timer(t_verify);
-        Verdict v = verify(*scene, scene_tree, region, claimed, *features_[m], T, viewpoint, o);
-        log_->debug("region {} model '{}': {} of {} correspondences, support {:.2f}, visible "
-                    "{:.2f}, colour {:.2f}, fitness {:.2f}, overlap {:.2f}",
-                    r, models_[m].id, h.inliers, usable.size(), v.support, v.visible, v.colour,
-                    v.fitness, v.overlap);
-        if (v.visible < o.min_visible || v.fitness < o.min_fitness || v.overlap > o.max_overlap)
-          continue;
-        // Support is judged on the points still free, so a second instance counts.
-        const double free_support =
-            (v.support * static_cast<double>(region.size()) * (1.0 - v.overlap)) /
-            static_cast<double>(free.size());
-        if (free_support < o.min_support) continue;
-        if (!best || v.fitness > best->verdict.fitness) best = Candidate{m, T, std::move(v)};
       }
       if (!best) break;
       Detection d;

@@ -76,6 +76,8 @@ const std::vector<IntParam>& int_params() {
       {"ransac_iterations", &Options::ransac_iterations, 1, 1000000, "RANSAC iterations per region and model"},
       {"min_correspondences", &Options::min_correspondences, 3, 10000, "fewer correspondences: model not tried"},
       {"min_inliers", &Options::min_inliers, 3, 10000, "smallest RANSAC consensus"},
+      {"upright_hypotheses", &Options::upright_hypotheses, 0, 64, "turns of the model standing on the table also tried; 0 = off"},
+      {"hypotheses", &Options::hypotheses, 1, 100, "distinct poses refined and verified per region and model"},
       {"max_instances", &Options::max_instances, 1, 100, "objects looked for in one region"},
       {"icp_iterations", &Options::icp_iterations, 0, 1000, "ICP iterations"},
   };
@@ -104,6 +106,7 @@ ParamSpecs parameters(DescriptorKind kind) {
   ParamSpecs specs = {
       required(param_path("models", std::nullopt, "model library folder")),
       param_strings("categories", {}, "library categories to look for; empty = all"),
+      param_strings("model_ids", {}, "library models to look for, by id; empty = all"),
       param_string("keypoints", "iss", "keypoint detector", {"iss", "uniform"}),
       param_int("seed", o.seed, 0, 2147483647, "RANSAC and k-d tree seed"),
       param_bool("report_unknown", true, "report regions no model explains as name 'unknown'"),
@@ -137,20 +140,22 @@ Status LocalFeatureRecogniser::on_configure(const Context& context, const Params
   auto library = scene::load_model_library(dir);
   if (!library) return library.error();
   library_ = std::move(*library);
-  std::vector<std::string> categories;
+  std::vector<std::string> categories, ids;
   if (params.has("categories")) categories = params.get_strings("categories");
+  if (params.has("model_ids")) ids = params.get_strings("model_ids");
+  auto listed = [](const std::vector<std::string>& list, const std::string& value) {
+    return list.empty() || std::find(list.begin(), list.end(), value) != list.end();
+  };
   std::vector<Model> models;
   used_.clear();
   for (const auto& m : library_.models) {
-    if (!categories.empty() &&
-        std::find(categories.begin(), categories.end(), m.category) == categories.end())
-      continue;
+    if (!listed(categories, m.category) || !listed(ids, m.id)) continue;
     used_.push_back(&m);
     models.push_back({m.id, m.cloud});
   }
   if (models.empty())
     return make_error("model library '" + dir.string() + "' holds no model" +
-                      (categories.empty() ? std::string() : " of the categories asked for"));
+                      (categories.empty() && ids.empty() ? std::string() : " of those asked for"));
   auto pipeline = Pipeline::create(o, std::move(models), context.cache_dir, context.logger);
   if (!pipeline) return make_error(dir.string() + ": " + pipeline.message());
   pipeline_ = std::move(*pipeline);

@@ -3,6 +3,7 @@ add_executable(localfeatures_tests
   test_milk.cpp
   test_pipeline.cpp)
 target_link_libraries(localfeatures_tests PRIVATE sortcell::localfeatures sortcell::perception
+                      sortcell::conformance
                       doctest::doctest)
 target_compile_definitions(localfeatures_tests PRIVATE
   SORTCELL_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data")

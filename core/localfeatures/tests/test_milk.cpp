@@ -73,6 +73,7 @@ Options milk_options(DescriptorKind kind) {
   o.descriptor = kind;
   o.crop_to_table = false;      // camera frame, no cell table
   o.plane_max_tilt_deg = 0.0;   // the table's normal is not the robot's z here
+  o.upright_hypotheses = 0;     // nor is "upright"
   o.voxel = 0.004;
   return o;
 }

@@ -7,6 +7,9 @@
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <pcl/common/transforms.h>
+
+#include "sortcell/conformance/recogniser_contract.hpp"
 #include "sortcell/localfeatures/pipeline.hpp"
 
 using namespace sortcell;
@@ -133,4 +136,30 @@ TEST_CASE("a model without points is refused") {
   auto p = Pipeline::create(fast_options(), {{"empty", std::make_shared<Cloud>()}}, {}, quiet());
   REQUIRE_FALSE(p.ok());
   CHECK(p.message().find("empty") != std::string::npos);
+}
+
+TEST_CASE("a rendered ball on the rendered table is found (contract scene)") {
+  const auto model = std::make_shared<Cloud>();
+  const int n = 6000;
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / n, rr = std::sqrt(1 - z * z);
+    const double shade = 0.75 + 0.25 * z;
+    model->push_back(point(0.04 * rr * std::cos(golden * i), 0.04 * rr * std::sin(golden * i),
+                           0.036 * z + 0.036, static_cast<std::uint8_t>(200 * shade)));
+  }
+  Options o = fast_options();
+  auto p = Pipeline::create(o, {{"ball", model}}, {}, quiet());
+  REQUIRE(p.ok());
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0.55, 0.0, 0.0);
+  const auto camera = conformance::default_cell_camera();
+  const auto frame = conformance::render_frame(model.get(), pose, true, camera);
+  Cloud robot;
+  pcl::transformPointCloud(*frame, robot, camera.T_robot_camera.matrix().cast<float>());
+  auto out = (*p)->run(robot, camera.T_robot_camera.translation(), CellGeometry{});
+  REQUIRE(out.ok());
+  REQUIRE(out->detections.size() == 1);
+  const Eigen::Vector3d centre(0, 0, 0.036);
+  CHECK((out->detections[0].pose * centre - pose * centre).norm() < 0.005);
 }
