@@ -129,6 +129,8 @@ class SocketCanBus final : public JointBus, public bus::EmergencyStop {
         param_path("candump_log", std::string(), "append every frame sent and received to this candump -l log (empty: none)"),
         param_double("sim_step", 0.001, 0.0001, 0.01, "socketpair: simulation time step of the drives (s)"),
         param_node("faults", "socketpair: faults of the simulated drives, as for the simulator bus"),
+        param_double("grasp_radius", 0.04, 0.001, 0.3,
+                     "socketpair in a simulated cell: the gripper grasps world objects within this distance (m)"),
     };
   }
 
@@ -170,6 +172,7 @@ class SocketCanBus final : public JointBus, public bus::EmergencyStop {
     speed_scale_ = p.get_double("speed_scale");
     following_window_ = p.get_double("following_window");
     tolerance_ = p.get_double("tolerance");
+    grasp_radius_ = p.get_double("grasp_radius");
     if (const auto& e = p.get_string("estop_frame"); !e.empty()) {
       auto f = co::parse_candump(e);
       if (!f) return make_error("socketcan parameter 'estop_frame': " + f.message());
@@ -950,7 +953,7 @@ class SocketCanBus final : public JointBus, public bus::EmergencyStop {
     for (const auto& d : drives_) q.push_back(d.radians());
     const Eigen::Vector3d tool = kin->forward(q).translation();
     if (close) {
-      auto id = world->grasp_at(tool, 0.04);
+      auto id = world->grasp_at(tool, grasp_radius_);
       holding_ = id.ok();
       if (holding_)
         log().info("gripper closed on object {}", *id);
@@ -1005,7 +1008,7 @@ class SocketCanBus final : public JointBus, public bus::EmergencyStop {
   std::uint8_t host_node_ = 127;
   double host_period_ = 0.1, drive_period_ = 0.1, hb_timeout_ = 0.35, sdo_timeout_ = 0.1;
   double ack_timeout_ = 0.1, move_margin_ = 0.5, stop_timeout_ = 1.0, tpdo_period_ = 0.01;
-  double speed_scale_ = 1, following_window_ = 0.02, tolerance_ = 0.002;
+  double speed_scale_ = 1, following_window_ = 0.02, tolerance_ = 0.002, grasp_radius_ = 0.04;
   bool sdo_feedback_ = false;
   std::optional<co::Frame> estop_frame_;
 
