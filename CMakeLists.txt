@@ -11,7 +11,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(SORTCELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+set(SORTCELL_SANITIZE OFF CACHE STRING "OFF, address (ASan + UBSan) or thread (TSan)")
 option(SORTCELL_BUILD_TESTS "Build the tests" ON)
 set(SORTCELL_SKIP_PLUGINS "" CACHE STRING "Plugin folders under plugins/ not to build (;-list)")
 
@@ -43,6 +43,8 @@ foreach(list_file IN LISTS plugin_lists)
     add_subdirectory("${dir}")
   endif()
 endforeach()
+
+add_subdirectory(tools)
 
 if(SORTCELL_BUILD_TESTS)
   add_subdirectory(tests)

@@ -15,7 +15,11 @@ endif()
 add_library(sortcell_warnings INTERFACE)
 target_compile_options(sortcell_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
-if(SORTCELL_SANITIZE)
+# SORTCELL_SANITIZE: OFF, address (ASan + UBSan; ON means the same) or thread (TSan).
+if(SORTCELL_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(SORTCELL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()

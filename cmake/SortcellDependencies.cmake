@@ -9,3 +9,4 @@ find_package(pugixml REQUIRED)
 # PCL's config is slow and noisy; the components are the ones the project uses.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io filters features keypoints kdtree search
              segmentation sample_consensus registration recognition surface)
+find_package(nlohmann_json REQUIRED)

@@ -2,7 +2,7 @@
 # Every test: installs what is missing, builds, runs the CTest suite, builds the
 # out-of-tree plugin example against the installed package and runs its
 # contract test, then the AddressSanitizer + UndefinedBehaviorSanitizer build
-# (the `unit`, `contract` and `config` labelled tests; see README).
+# (the subset listed below; see docs/build.md).
 # Usage: scripts/test.sh [--no-sanitize]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -22,11 +22,19 @@ ctest --test-dir "$build" --output-on-failure -j "$jobs"
 step "out-of-tree plugin example"
 "$root/examples/third_party_plugin/check.sh" "$build"
 
+# Under the sanitizers: the kernel and every part that does not instantiate
+# heavy PCL templates (a second PCL build would not fit CI's time on 2 cores).
+asan_tests=(test_kernel understanding_tests topic_tree_tests topic_tree_contract test_kinematics
+  test_program test_robot_language test_robot_language_contract test_canopen simulator.contract
+  socketcan.contract test_text_contract)
+asan_ctest='^(kernel|understanding_tests|topic_tree_tests|topic_tree_contract|kinematics.arm|program.unit|robot_language.unit|test_robot_language_contract|canopen.unit|simulator.contract|socketcan.contract|test_text_contract)$'
 if [ "$sanitize" = 1 ]; then
-  step "AddressSanitizer + UndefinedBehaviorSanitizer build"
+  step "AddressSanitizer + UndefinedBehaviorSanitizer build (subset)"
   asan="${build}-asan"
-  SORTCELL_BUILD_DIR="$asan" "$root/scripts/build.sh" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSORTCELL_SANITIZE=ON
+  [ -f "$asan/build.ninja" ] || cmake -S "$root" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DSORTCELL_SANITIZE=address
+  cmake --build "$asan" -j "$jobs" --target "${asan_tests[@]}"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir "$asan" --output-on-failure -j "$jobs" -L 'unit|contract|config'
+    ctest --test-dir "$asan" --output-on-failure -j "$jobs" -R "$asan_ctest"
 fi
 step "all tests passed"

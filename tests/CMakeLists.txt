@@ -29,3 +29,11 @@ foreach(cfg IN LISTS shipped_configs)
   add_test(NAME config_check.${cfg_name} COMMAND sortcell config check "${cfg}")
   set_tests_properties(config_check.${cfg_name} PROPERTIES LABELS "config")
 endforeach()
+
+# The session, closed loop with the real plugins (slow: labelled `session`).
+add_executable(test_session session/test_session.cpp)
+target_link_libraries(test_session PRIVATE sortcell_kernel doctest::doctest)
+target_compile_definitions(test_session PRIVATE SORTCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+sortcell_target_defaults(test_session)
+add_test(NAME session COMMAND test_session)
+set_tests_properties(session PROPERTIES LABELS "session")

@@ -24,11 +24,12 @@ std::string default_config_option();
 
 void add_plugins_command(CLI::App& root);
 void add_config_command(CLI::App& root);
-void add_program_command(CLI::App& root);
-void add_synth_command(CLI::App& root);
 void add_parse_command(CLI::App& root);
 void add_eval_commands_command(CLI::App& root);
 void add_model_command(CLI::App& root);
+void add_program_command(CLI::App& root);
+void add_run_command(CLI::App& root);
+void add_synth_command(CLI::App& root);
 void add_recognise_command(CLI::App& root);
 void add_eval_command(CLI::App& root);
 void add_listen_command(CLI::App& root);

@@ -24,11 +24,12 @@ int main(int argc, char** argv) {
 
   add_plugins_command(app);
   add_config_command(app);
-  add_program_command(app);
-  add_synth_command(app);
   add_parse_command(app);
   add_eval_commands_command(app);
   add_model_command(app);
+  add_program_command(app);
+  add_run_command(app);
+  add_synth_command(app);
   add_recognise_command(app);
   add_eval_command(app);
   add_listen_command(app);

@@ -3,18 +3,16 @@
 add_library(sortcell_kernel STATIC
   src/cell.cpp
   src/config.cpp
+  src/containers.cpp
   src/faults.cpp
-  src/loader.cpp)
+  src/loader.cpp
+  src/session.cpp)
 target_include_directories(sortcell_kernel PUBLIC include)
 target_link_libraries(sortcell_kernel PUBLIC sortcell::interfaces spdlog::spdlog yaml-cpp)
 target_compile_definitions(sortcell_kernel PRIVATE
   SORTCELL_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
-# Services come from the public support libraries as they exist.
-foreach(lib IN ITEMS scene kinematics)
-  if(TARGET sortcell_${lib})
-    string(TOUPPER ${lib} upper)
-    target_link_libraries(sortcell_kernel PUBLIC sortcell_${lib})
-    target_compile_definitions(sortcell_kernel PUBLIC SORTCELL_HAVE_${upper})
-  endif()
-endforeach()
+# The kernel's services and the session's steps come from the public support libraries.
+target_link_libraries(sortcell_kernel PUBLIC
+  sortcell_scene sortcell_render sortcell_kinematics sortcell_understanding sortcell_program)
+target_link_libraries(sortcell_kernel PRIVATE nlohmann_json::nlohmann_json)
 sortcell_target_defaults(sortcell_kernel)

@@ -56,9 +56,8 @@ ParamSpec param_string(std::string name, std::string def, std::string descriptio
   return s;
 }
 ParamSpec param_path(std::string name, std::optional<std::string> def, std::string description) {
-  std::optional<ParamValue> value;
-  if (def) value = *def;
-  return spec(std::move(name), ParamType::Path, value, std::move(description));
+  // No default: optional, given as "" (wrap in required() to demand it).
+  return spec(std::move(name), ParamType::Path, ParamValue(def.value_or("")), std::move(description));
 }
 ParamSpec param_doubles(std::string name, std::vector<double> def, std::string description) {
   return spec(std::move(name), ParamType::DoubleList, std::move(def), std::move(description));

@@ -35,10 +35,12 @@ state_dir: state
 plugins:
   scene_source: {plugin: fake_scene_source, params: {width: 8}}
   joint_bus: fake_joint_bus
+  speech: {plugin: fake_speech}
 )");
   auto cfg = load_cell_config(file);
   REQUIRE_MESSAGE(cfg.ok(), (cfg.ok() ? "" : cfg.message()));
   CHECK(cfg->geometry.robot_name == "TESTER");
+  CHECK(cfg->plugins.at("speech").params.IsNull());  // no params: the declared defaults
   CHECK(cfg->geometry.viewpoint == "operator");
   CHECK(cfg->geometry.slots.size() == 2);
   CHECK(cfg->geometry.safe_height == doctest::Approx(0.25));

@@ -5,12 +5,8 @@
 #include "sortcell/kernel/faults.hpp"
 #include "sortcell/kernel/loader.hpp"
 
-#ifdef SORTCELL_HAVE_SCENE
-#include "sortcell/scene/world.hpp"
-#endif
-#ifdef SORTCELL_HAVE_KINEMATICS
 #include "sortcell/kinematics/arm.hpp"
-#endif
+#include "sortcell/scene/world.hpp"
 
 namespace sortcell::kernel {
 namespace fs = std::filesystem;
@@ -51,7 +47,6 @@ bool Cell::has(const std::string& role) const { return config_.plugins.count(rol
 FaultInjector& Cell::faults() { return services_->faults; }
 
 Kinematics* Cell::kinematics() {
-#ifdef SORTCELL_HAVE_KINEMATICS
   if (!services_->kinematics && !config_.geometry.arm_description.empty()) {
     auto arm = kinematics::load_arm(config_.geometry.arm_description);
     if (!arm) {
@@ -60,13 +55,12 @@ Kinematics* Cell::kinematics() {
     }
     services_->kinematics = std::move(*arm);
   }
-#endif
   return services_->kinematics.get();
 }
 
 World* Cell::world() {
-#ifdef SORTCELL_HAVE_SCENE
-  if (!services_->world) {
+  // Only a simulated cell (one that names its world spec) has a world.
+  if (!services_->world && !config_.world.empty()) {
     auto world = scene::SimWorld::open(state_dir_, config_.geometry);
     if (!world) {
       spdlog::error("{}", world.message());
@@ -74,7 +68,6 @@ World* Cell::world() {
     }
     services_->world = std::move(*world);
   }
-#endif
   return services_->world.get();
 }
 

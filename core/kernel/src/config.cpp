@@ -5,9 +5,7 @@
 #include "sortcell/kernel/cell.hpp"
 #include "sortcell/kernel/loader.hpp"
 
-#ifdef SORTCELL_HAVE_SCENE
 #include "sortcell/scene/camera_io.hpp"
-#endif
 
 namespace sortcell::kernel {
 namespace fs = std::filesystem;
@@ -40,15 +38,17 @@ class Checker {
 
   void error(const YAML::Node& node, std::string message) {
     const YAML::Mark m = node.Mark();
-    problems_.push_back({file_, m.is_null() ? 0 : m.line + 1, m.is_null() ? 0 : m.column + 1,
-                         std::move(message)});
+    add({file_, m.is_null() ? 0 : m.line + 1, m.is_null() ? 0 : m.column + 1, std::move(message)});
   }
   void error(const YAML::Mark& m, std::string message) {
-    problems_.push_back({file_, m.line + 1, m.column + 1, std::move(message)});
+    add({file_, m.line + 1, m.column + 1, std::move(message)});
   }
-  void add(std::vector<Diagnostic> more) {
-    for (auto& d : more) problems_.push_back(std::move(d));
+  void add(const Diagnostic& d) { problems_.push_back(d.format()); }
+  void add(const std::vector<Diagnostic>& more) {
+    for (const auto& d : more) add(d);
   }
+  // A message that already names its own file (an included camera.yaml).
+  void add_text(std::string message) { problems_.push_back(std::move(message)); }
 
   // Reports keys of `map` that are not in `known`.
   void keys(const YAML::Node& map, const std::set<std::string>& known, const std::string& where) {
@@ -93,12 +93,16 @@ class Checker {
   }
 
   bool ok() const { return problems_.empty(); }
-  Error as_error() const { return to_error(problems_); }
+  Error as_error() const {
+    std::string text;
+    for (const auto& p : problems_) text.append(text.empty() ? "" : "\n").append(p);
+    return make_error(text);
+  }
   const std::string& file() const { return file_; }
 
  private:
   std::string file_;
-  std::vector<Diagnostic> problems_;
+  std::vector<std::string> problems_;
 };
 
 fs::path resolve(const fs::path& base, const std::string& p) {
@@ -113,19 +117,13 @@ fs::path xdg_dir(const char* env, const char* fallback) {
 }
 
 void read_camera(Checker& check, const YAML::Node& node, const fs::path& base, Camera& camera) {
-#ifdef SORTCELL_HAVE_SCENE
   if (node.IsScalar()) {
     auto cam = scene::read_camera_yaml(resolve(base, node.Scalar()));
-    if (cam) camera = *cam; else check.add({{check.file(), node.Mark().line + 1, node.Mark().column + 1, cam.message()}});
+    if (cam) camera = *cam; else check.add_text(cam.message());
     return;
   }
   auto cam = scene::parse_camera(node, check.file());
-  if (cam) camera = *cam; else check.add({{check.file(), 0, 0, cam.message()}});
-#else
-  (void)base;
-  check.error(node, "camera: needs the scene library (core/scene) to read");
-  (void)camera;
-#endif
+  if (cam) camera = *cam; else check.add_text(cam.message());
 }
 
 void read_cell(Checker& check, const YAML::Node& cell, const fs::path& base, CellConfig& out) {
@@ -214,7 +212,7 @@ void read_plugins(Checker& check, const YAML::Node& plugins, const fs::path& bas
       choice.plugin = check.string(entry["plugin"], "plugins." + role + ".plugin").value_or("");
       if (entry["library"])
         choice.library = resolve(base, check.string(entry["library"], "library").value_or(""));
-      choice.params = entry["params"];
+      if (entry["params"]) choice.params.reset(entry["params"]);
     } else {
       check.error(entry, "plugins." + role + ": expected a plugin name or {plugin: NAME, params: {...}}");
       continue;

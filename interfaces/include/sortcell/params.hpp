@@ -43,6 +43,7 @@ ParamSpec param_double(std::string name, double def, double min, double max,
                        std::string description);
 ParamSpec param_string(std::string name, std::string def, std::string description,
                        std::vector<std::string> choices = {});
+// An optional path ("" when not given, unless `def`); required(param_path(...)) demands one.
 ParamSpec param_path(std::string name, std::optional<std::string> def, std::string description);
 ParamSpec param_doubles(std::string name, std::vector<double> def, std::string description);
 ParamSpec param_strings(std::string name, std::vector<std::string> def, std::string description);

@@ -1,0 +1,11 @@
+id: 013_apple
+category: fruit
+name: apple
+colour: red
+shape: sphere
+symmetric: true
+size: {length: 0.07534563541412354, width: 0.07479595020413399, height: 0.07181381856207736}
+box_centre: [0.0008711069822311401, -0.003797898069024086, 0.035569706684327684]
+size_classes:
+  small: [0, 0.06781107187271118]
+  big: [0.08288019895553589, 10]

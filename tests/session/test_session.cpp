@@ -1,0 +1,140 @@
+// The paper's dialogue and its three demonstration scenes, closed loop: the
+// synthetic camera renders the simulated world, the default recogniser builds
+// the map, the simulated arm sorts, on one state folder.
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
+#include <map>
+#include <random>
+
+#include "sortcell/kernel/cell.hpp"
+#include "sortcell/kernel/session.hpp"
+
+using namespace sortcell;
+using namespace sortcell::kernel;
+
+namespace {
+
+const std::filesystem::path kSource = SORTCELL_SOURCE_DIR;
+
+struct StateDir {
+  StateDir() {
+    std::random_device rd;
+    path = std::filesystem::temp_directory_path() / ("sortcell-session-" + std::to_string(rd()));
+    std::filesystem::create_directories(path);
+  }
+  ~StateDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  std::filesystem::path path;
+};
+
+SessionReport run_scene(const std::filesystem::path& state, const std::string& world,
+                        const std::string& script, const std::string& language = "auto") {
+  auto config = load_cell_config(kSource / "configs/fruit_cell.yaml");
+  REQUIRE_MESSAGE(config.ok(), (config.ok() ? "" : config.message()));
+  CellOptions options;
+  options.state_dir = state;
+  YAML::Node speech;
+  speech["script"] = (kSource / script).string();
+  options.param_overrides["speech"] = speech;
+  auto cell = Cell::open(*config, options);
+  REQUIRE(cell.ok());
+  REQUIRE(Session::reset_world(**cell, kSource / world).ok());
+  SessionOptions session_options;
+  session_options.language = language;
+  Session session(**cell, session_options);
+  auto report = session.run();
+  REQUIRE_MESSAGE(report.ok(), (report.ok() ? "" : report.message()));
+  return *report;
+}
+
+std::vector<std::string> robot_lines(const SessionReport& r) {
+  std::vector<std::string> out;
+  for (const auto& t : r.transcript)
+    if (t.speaker == "robot") out.push_back(t.text);
+  return out;
+}
+
+// "apple/red" -> where each ended up, counted.
+std::map<std::string, std::map<std::string, int>> placement(const SessionReport& r) {
+  std::map<std::string, std::map<std::string, int>> out;
+  for (const auto& o : r.objects) ++out[o.name + (o.colour.empty() ? "" : "/" + o.colour)][o.final_place];
+  return out;
+}
+
+bool starts_with(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
+
+}  // namespace
+
+TEST_CASE("the paper's dialogue sorts three red apples left and two green apples right") {
+  StateDir state;
+  auto report = run_scene(state.path, "configs/worlds/paper.yaml", "examples/fruit_sorting/paper_dialogue.txt");
+  const auto lines = robot_lines(report);
+  INFO(report.to_json());
+  REQUIRE(lines.size() == 6);
+  CHECK(lines[0] == "Hi, I am WUSTER, what can I do for you?");
+  CHECK(starts_with(lines[1], "Here are three red apples, two green apples"));
+  CHECK(lines[2] == "Okay.");
+  CHECK(starts_with(lines[3], "Here are still two green apples"));
+  CHECK(lines[4] == "Okay.");
+  CHECK(lines[5] == "Sorting is completed.");
+  const auto where = placement(report);
+  CHECK(where.at("apple/red").at("left") == 3);
+  CHECK(where.at("apple/green").at("right") == 2);
+  CHECK(report.picks == 5);
+  CHECK(report.completed);
+  CHECK(report.faults.empty());
+  CHECK(report.rules_json.size() == 2);
+}
+
+TEST_CASE("the paper's dialogue in Chinese") {
+  StateDir state;
+  auto report = run_scene(state.path, "configs/worlds/paper.yaml", "examples/fruit_sorting/paper_dialogue_zh.txt");
+  INFO(report.to_json());
+  const auto where = placement(report);
+  CHECK(where.at("apple/red").at("left") == 3);
+  CHECK(where.at("apple/green").at("right") == 2);
+  const auto lines = robot_lines(report);
+  REQUIRE_FALSE(lines.empty());
+  CHECK(lines.back() == "分拣完成。");
+}
+
+TEST_CASE("the three demonstration scenes, one rule base") {
+  StateDir state;
+  auto s1 = run_scene(state.path, "examples/fruit_sorting/scene1_world.yaml", "examples/fruit_sorting/scene1_script.txt");
+  INFO(s1.to_json());
+  CHECK(placement(s1).at("apple/red").at("left") == 3);
+  CHECK(placement(s1).at("apple/green").at("right") == 2);
+
+  auto s2 = run_scene(state.path, "examples/fruit_sorting/scene2_world.yaml", "examples/fruit_sorting/scene2_script.txt");
+  INFO(s2.to_json());
+  const auto l2 = robot_lines(s2);
+  // Apples first, by the old rules, without asking; then one question about the bananas.
+  REQUIRE(l2.size() == 4);
+  CHECK(starts_with(l2[1], "Here are still two bananas"));
+  CHECK(l2[2] == "Okay.");
+  CHECK(l2[3] == "Sorting is completed.");
+  CHECK(placement(s2).at("banana").at("right") == 2);
+  CHECK(placement(s2).at("apple/red").at("left") == 2);
+
+  auto s3 = run_scene(state.path, "examples/fruit_sorting/scene3_world.yaml", "examples/fruit_sorting/scene3_script.txt");
+  INFO(s3.to_json());
+  const auto l3 = robot_lines(s3);
+  REQUIRE(l3.size() == 2);  // greeting, completed: nothing asked
+  CHECK(l3[1] == "Sorting is completed.");
+  CHECK(placement(s3).at("apple/green").at("right") == 2);
+  CHECK(placement(s3).at("banana").at("right") == 1);
+  CHECK(s3.rules_json.size() == 3);
+}
+
+TEST_CASE("an object not on the table gets guidance naming what is there, and the session goes on") {
+  StateDir state;
+  auto report = run_scene(state.path, "configs/worlds/paper.yaml", "examples/fruit_sorting/invalid_rules.txt");
+  INFO(report.to_json());
+  const auto lines = robot_lines(report);
+  REQUIRE(lines.size() >= 3);
+  CHECK(lines[1].find("apple") != std::string::npos);  // names what is there
+  CHECK(placement(report).at("apple/red").at("left") == 3);
+}
