@@ -25,18 +25,18 @@ function(sortcell_add_plugin name)
   endif()
 endfunction()
 
-# sortcell_add_contract_test(<name> PLUGIN <plugin target> SOURCES ... [LIBRARIES ...])
+# sortcell_add_contract_test(<name> PLUGIN <plugin target> SOURCES ... [LIBRARIES ...] [ARGS ...])
 #   A doctest executable that runs an interface's contract suite (see
 #   interfaces/conformance/) against the real plugin library, registered with CTest.
 #   The test finds the plugin through SORTCELL_TEST_PLUGIN (its full path).
 function(sortcell_add_contract_test name)
-  cmake_parse_arguments(ARG "" "PLUGIN" "SOURCES;LIBRARIES" ${ARGN})
+  cmake_parse_arguments(ARG "" "PLUGIN" "SOURCES;LIBRARIES;ARGS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE sortcell::conformance ${ARG_LIBRARIES})
   add_dependencies(${name} ${ARG_PLUGIN})
   target_compile_definitions(${name} PRIVATE
     SORTCELL_TEST_PLUGIN="$<TARGET_FILE:${ARG_PLUGIN}>")
-  add_test(NAME ${name} COMMAND ${name})
+  add_test(NAME ${name} COMMAND ${name} ${ARG_ARGS})
   set_tests_properties(${name} PROPERTIES LABELS "contract")
 endfunction()
 

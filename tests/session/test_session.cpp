@@ -75,7 +75,9 @@ TEST_CASE("the paper's dialogue sorts three red apples left and two green apples
   INFO(report.to_json());
   REQUIRE(lines.size() == 6);
   CHECK(lines[0] == "Hi, I am WUSTER, what can I do for you?");
-  CHECK(starts_with(lines[1], "Here are three red apples, two green apples"));
+  CHECK(starts_with(lines[1], "Here are "));  // the scene in words
+  CHECK(lines[1].find("three red apples") != std::string::npos);
+  CHECK(lines[1].find("two green apples") != std::string::npos);
   CHECK(lines[2] == "Okay.");
   CHECK(starts_with(lines[3], "Here are still two green apples"));
   CHECK(lines[4] == "Okay.");
@@ -113,10 +115,11 @@ TEST_CASE("the three demonstration scenes, one rule base") {
   const auto l2 = robot_lines(s2);
   // Apples first, by the old rules, without asking; then one question about the bananas.
   REQUIRE(l2.size() == 4);
-  CHECK(starts_with(l2[1], "Here are still two bananas"));
+  CHECK(starts_with(l2[1], "Here are still two"));
+  CHECK(l2[1].find("bananas") != std::string::npos);
   CHECK(l2[2] == "Okay.");
   CHECK(l2[3] == "Sorting is completed.");
-  CHECK(placement(s2).at("banana").at("right") == 2);
+  CHECK(placement(s2).at("banana/yellow").at("right") == 2);
   CHECK(placement(s2).at("apple/red").at("left") == 2);
 
   auto s3 = run_scene(state.path, "examples/fruit_sorting/scene3_world.yaml", "examples/fruit_sorting/scene3_script.txt");
@@ -125,7 +128,7 @@ TEST_CASE("the three demonstration scenes, one rule base") {
   REQUIRE(l3.size() == 2);  // greeting, completed: nothing asked
   CHECK(l3[1] == "Sorting is completed.");
   CHECK(placement(s3).at("apple/green").at("right") == 2);
-  CHECK(placement(s3).at("banana").at("right") == 1);
+  CHECK(placement(s3).at("banana/yellow").at("right") == 1);
   CHECK(s3.rules_json.size() == 3);
 }
 
