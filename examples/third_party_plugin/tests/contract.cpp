@@ -10,8 +10,8 @@ struct Traits {
   static std::vector<std::string> invalid_params() { return {"{min_height: -1}", "{min_height: tall}"}; }
   static bool exercise(sortcell::Recogniser& r, sortcell::conformance::TestEnvironment&) {
     auto cloud = std::make_shared<sortcell::Cloud>(2, 1);
-    cloud->at(0, 0).getVector3fMap() << 0.5f, 0.0f, 0.10f;
-    cloud->at(1, 0).getVector3fMap() << 0.6f, 0.1f, 0.05f;
+    (*cloud)[0].getVector3fMap() << 0.5f, 0.0f, 0.10f;
+    (*cloud)[1].getVector3fMap() << 0.6f, 0.1f, 0.05f;
     sortcell::Frame frame;
     frame.cloud = cloud;
     auto found = r.recognise(frame);
