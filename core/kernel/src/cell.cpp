@@ -91,11 +91,9 @@ Result<std::shared_ptr<Plugin>> Cell::get_plugin(const std::string& role, const 
   auto checked = validate_params(params, (*lib)->info().parameters, config_.file.string(),
                                  choice.plugin, config_.file.parent_path());
   if (!checked.ok()) return to_error(checked.problems);
+  // create_checked refuses a plugin of another interface, naming both.
   auto plugin = (*lib)->create_checked(interface_id, (*lib)->info().interface_version);
   if (!plugin) return make_error(where + plugin.message());
-  if ((*lib)->info().interface_id != interface_id)
-    return make_error(where + "plugin '" + choice.plugin + "' implements " +
-                      (*lib)->info().interface_id + ", expected " + interface_id);
 
   Context ctx;
   ctx.instance_name = role;
