@@ -28,7 +28,7 @@ endif()
 add_subdirectory(interfaces)
 
 # Public support libraries and the kernel. Each folder is one library.
-foreach(part IN ITEMS scene render understanding kinematics canopen perception localfeatures program kernel cli)
+foreach(part IN ITEMS scene render calibration understanding kinematics canopen perception localfeatures program kernel cli)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/core/${part}/CMakeLists.txt")
     add_subdirectory(core/${part})
   endif()

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "sortcell/render/procedural.hpp"
+#include "sortcell/scene/atomic_file.hpp"
 #include "sortcell/scene/camera_io.hpp"
 #include "sortcell/scene/cloud_io.hpp"
 #include "sortcell/scene/semantic_map_io.hpp"
@@ -422,6 +423,8 @@ Result<SyntheticScene> synthesise(const scene::WorldSpec& spec, const CellGeomet
   out.camera = cell.camera;
   auto instances = world_instances(out.objects, out.destinations, cell, catalogue);
   if (!instances) return instances.error();
+  out.boards = spec.boards;
+  for (auto& b : board_instances(spec.boards)) instances->push_back(std::move(b));
   // The sensor noise draws from its own stream, so it does not depend on the placement's.
   render_options.seed = seed ^ 0x9e3779b97f4a7c15ULL;
   out.cloud = render(*instances, out.camera, render_options).cloud;
@@ -435,7 +438,71 @@ Status write_scene(const fs::path& dir, const SyntheticScene& scene) {
   if (ec) return make_error(dir.string() + ": error: cannot create folder: " + ec.message());
   if (auto s = scene::save_cloud_binary(dir / "scene.pcd", *scene.cloud); !s) return s;
   if (auto s = scene::write_semantic_map(dir / "truth.xml", scene.truth); !s) return s;
+  if (!scene.boards.empty()) {
+    YAML::Emitter out;
+    out << YAML::BeginMap << YAML::Key << "boards" << YAML::Value << YAML::BeginSeq;
+    for (const auto& b : scene.boards) {
+      out << YAML::BeginMap << YAML::Key << "rows" << YAML::Value << b.rows << YAML::Key << "cols"
+          << YAML::Value << b.cols << YAML::Key << "square" << YAML::Value << b.square << YAML::Key
+          << "T_robot_board" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+      for (int i = 0; i < 16; ++i) out << b.pose.matrix()(i / 4, i % 4);
+      out << YAML::EndSeq << YAML::EndMap;
+    }
+    out << YAML::EndSeq << YAML::EndMap;
+    if (auto s = scene::write_file_atomic(dir / "boards.yaml", std::string(out.c_str()) + "\n");
+        !s) {
+      return s;
+    }
+  }
   return scene::write_camera_yaml(dir / "camera.yaml", scene.camera);
+}
+
+std::vector<Instance> board_instances(const std::vector<scene::WorldBoardSpec>& boards) {
+  std::vector<Instance> out;
+  for (std::size_t i = 0; i < boards.size(); ++i) {
+    const auto& b = boards[i];
+    Instance inst;
+    inst.mesh =
+        std::make_shared<Mesh>(make_checkerboard(b.rows, b.cols, static_cast<float>(b.square)));
+    inst.pose = b.pose;
+    inst.label = 2000 + static_cast<int>(i);
+    out.push_back(std::move(inst));
+  }
+  return out;
+}
+
+Result<std::vector<ModelView>> render_board_views(
+    const ModelCatalogue& catalogue, const std::string& model, const std::string& colour,
+    double scale, const scene::WorldBoardSpec& board, const Eigen::Vector2d& object_xy, int count,
+    double distance, double elevation_deg, RenderOptions options) {
+  auto mesh = catalogue.mesh(model, colour);
+  if (!mesh) return mesh.error();
+  auto box = catalogue.box(model);
+  if (!box) return box.error();
+  Instance object{*mesh, Eigen::Isometry3d::Identity(), scale, 1};
+  object.pose.translation().head<2>() = object_xy;
+  std::vector<Instance> scene = {
+      {std::make_shared<Mesh>(make_table({-1.0f, -1.0f}, {1.0f, 1.0f}, {0.70f, 0.66f, 0.58f})),
+       Eigen::Isometry3d::Identity(), 1.0, 0},
+      object};
+  for (auto& b : board_instances({board})) scene.push_back(std::move(b));
+  const Eigen::Vector3d centre =
+      0.5 * (object.pose * (scale * box->center().cast<double>()) + board.pose.translation());
+  std::vector<ModelView> views;
+  const std::uint64_t seed = options.seed;
+  for (int i = 0; i < count; ++i) {
+    const double azimuth = 2.0 * std::numbers::pi * i / count;
+    const double e = (elevation_deg + (i % 2 ? 25.0 : 0.0)) * kDeg;
+    const Eigen::Vector3d eye =
+        centre + distance * Eigen::Vector3d(std::cos(e) * std::cos(azimuth),
+                                            std::cos(e) * std::sin(azimuth), std::sin(e));
+    ModelView view;
+    view.camera = look_at_camera(eye, centre);
+    options.seed = seed + static_cast<std::uint64_t>(i);
+    view.cloud = render(scene, view.camera, options).cloud;
+    views.push_back(std::move(view));
+  }
+  return views;
 }
 
 Result<std::vector<ModelView>> render_model_views(const ModelCatalogue& catalogue,

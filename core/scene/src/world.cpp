@@ -1,10 +1,10 @@
 #include "sortcell/scene/world.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
-
-#include <fmt/format.h>
 
 #include "sortcell/scene/atomic_file.hpp"
 #include "yaml_util.hpp"
@@ -49,7 +49,8 @@ Result<Eigen::Isometry3d> parse_pose(const std::string& file, const YAML::Node& 
 
 Result<WorldObjectSpec> parse_object(const std::string& file, const YAML::Node& node) {
   if (!node.IsMap()) {
-    return make_error(diag(file, node, "objects: each entry must be a map {name, colour, size, count}"));
+    return make_error(
+        diag(file, node, "objects: each entry must be a map {name, colour, size, count}"));
   }
   if (auto s = check_keys(file, node, {"name", "colour", "size", "model", "count", "pose", "scale"},
                           "object");
@@ -68,7 +69,8 @@ Result<WorldObjectSpec> parse_object(const std::string& file, const YAML::Node& 
   }
   if (o.name.empty()) return make_error(diag(file, node["name"], "object: 'name' is empty"));
   if (!o.size.empty() && o.size != "big" && o.size != "small") {
-    return make_error(diag(file, node["size"], "size: expected big or small, found '" + o.size + "'"));
+    return make_error(
+        diag(file, node["size"], "size: expected big or small, found '" + o.size + "'"));
   }
   if (node["count"] && node["pose"]) {
     return make_error(diag(file, node["pose"], "object: give either 'count' or 'pose', not both"));
@@ -97,6 +99,40 @@ Result<WorldObjectSpec> parse_object(const std::string& file, const YAML::Node& 
   return o;
 }
 
+Result<WorldBoardSpec> parse_board(const std::string& file, const YAML::Node& node) {
+  if (!node.IsMap()) {
+    return make_error(
+        diag(file, node, "boards: each entry must be a map {rows, cols, square, pose}"));
+  }
+  if (auto s = check_keys(file, node, {"rows", "cols", "square", "pose"}, "board"); !s) {
+    return s.error();
+  }
+  WorldBoardSpec b;
+  for (auto [key, target] : {std::pair{"rows", &b.rows}, std::pair{"cols", &b.cols}}) {
+    if (!node[key]) continue;
+    auto n = detail::get_number(file, node[key], key);
+    if (!n) return n.error();
+    if (*n < 3 || *n > 60 || std::floor(*n) != *n) {
+      return make_error(
+          diag(file, node[key], std::string(key) + ": expected an integer from 3 to 60"));
+    }
+    *target = static_cast<int>(*n);
+  }
+  if (node["square"]) {
+    auto n = detail::get_number(file, node["square"], "square");
+    if (!n) return n.error();
+    if (!(*n >= 0.002 && *n <= 0.5)) {
+      return make_error(diag(file, node["square"], "square: expected 0.002 to 0.5 (m)"));
+    }
+    b.square = *n;
+  }
+  if (!node["pose"]) return make_error(diag(file, node, "board: missing key 'pose'"));
+  auto p = parse_pose(file, node["pose"]);
+  if (!p) return p.error();
+  b.pose = *p;
+  return b;
+}
+
 // ----- state file -----
 
 std::string num(double v) { return fmt::format("{}", v); }
@@ -111,7 +147,8 @@ void emit_pose(YAML::Emitter& out, const Eigen::Isometry3d& pose) {
 Result<Eigen::Isometry3d> read_pose(const std::string& file, const YAML::Node& node) {
   auto v = detail::get_numbers(file, node, "pose");
   if (!v) return v.error();
-  if (v->size() != 7) return make_error(diag(file, node, "pose: expected [x, y, z, qx, qy, qz, qw]"));
+  if (v->size() != 7)
+    return make_error(diag(file, node, "pose: expected [x, y, z, qx, qy, qz, qw]"));
   const auto& a = *v;
   Eigen::Quaterniond q(a[6], a[3], a[4], a[5]);
   if (q.norm() < 1e-9) return make_error(diag(file, node, "pose: zero quaternion"));
@@ -123,9 +160,12 @@ Result<Eigen::Isometry3d> read_pose(const std::string& file, const YAML::Node& n
 
 const char* where_name(WorldObject::Where w) {
   switch (w) {
-    case WorldObject::Where::Table: return "table";
-    case WorldObject::Where::Held: return "held";
-    case WorldObject::Where::Destination: return "destination";
+    case WorldObject::Where::Table:
+      return "table";
+    case WorldObject::Where::Held:
+      return "held";
+    case WorldObject::Where::Destination:
+      return "destination";
   }
   return "table";
 }
@@ -141,8 +181,8 @@ std::string describe(const WorldObject& o) {
 
 }  // namespace
 
-Eigen::Isometry3d pose_from_xyz_rpy(double x, double y, double z, double roll_deg,
-                                    double pitch_deg, double yaw_deg) {
+Eigen::Isometry3d pose_from_xyz_rpy(double x, double y, double z, double roll_deg, double pitch_deg,
+                                    double yaw_deg) {
   constexpr double kDeg = M_PI / 180.0;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.linear() = (Eigen::AngleAxisd(yaw_deg * kDeg, Eigen::Vector3d::UnitZ()) *
@@ -168,7 +208,7 @@ Result<WorldSpec> parse_world_spec(const YAML::Node& node, const std::string& fi
   if (!node.IsMap()) {
     return make_error(diag(file, node, "world: expected a map with objects and destinations"));
   }
-  if (auto s = check_keys(file, node, {"seed", "objects", "destinations"}, "world"); !s) {
+  if (auto s = check_keys(file, node, {"seed", "objects", "destinations", "boards"}, "world"); !s) {
     return s.error();
   }
   if (node["seed"]) {
@@ -198,7 +238,8 @@ Result<WorldSpec> parse_world_spec(const YAML::Node& node, const std::string& fi
       if (!item.IsMap()) {
         return make_error(diag(file, item, "destinations: each entry must be {name, location}"));
       }
-      if (auto s = check_keys(file, item, {"name", "location"}, "destination"); !s) return s.error();
+      if (auto s = check_keys(file, item, {"name", "location"}, "destination"); !s)
+        return s.error();
       if (!item["location"]) return make_error(diag(file, item, "destination: missing 'location'"));
       WorldDestinationSpec d;
       auto location = detail::get_string(file, item["location"], "location");
@@ -221,6 +262,14 @@ Result<WorldSpec> parse_world_spec(const YAML::Node& node, const std::string& fi
   } else {
     spec.destinations = default_world_spec().destinations;
   }
+  if (const auto boards = node["boards"]) {
+    if (!boards.IsSequence()) return make_error(diag(file, boards, "boards: expected a list"));
+    for (const auto& item : boards) {
+      auto b = parse_board(file, item);
+      if (!b) return b.error();
+      spec.boards.push_back(*b);
+    }
+  }
   return spec;
 }
 
@@ -234,8 +283,9 @@ Result<std::vector<WorldDestination>> place_destinations(const WorldSpec& spec,
                                                          const CellGeometry& cell) {
   std::vector<WorldDestination> out;
   for (const auto& d : spec.destinations) {
-    const auto slot = std::find_if(cell.slots.begin(), cell.slots.end(),
-                                   [&](const DestinationSlot& s) { return s.location == d.location; });
+    const auto slot =
+        std::find_if(cell.slots.begin(), cell.slots.end(),
+                     [&](const DestinationSlot& s) { return s.location == d.location; });
     if (slot == cell.slots.end()) {
       std::string known;
       for (const auto& s : cell.slots) known += (known.empty() ? "" : ", ") + s.location;
@@ -268,10 +318,9 @@ Result<std::unique_ptr<SimWorld>> SimWorld::open(const std::filesystem::path& st
       if (!std::filesystem::exists(aside, ec)) break;
     }
     std::filesystem::rename(world->file_, aside, ec);
-    return make_error(loaded.message() +
-                      (ec ? " (could not move it aside: " + ec.message() + ")"
-                          : "; the file was kept as " + aside.string() +
-                                " and the world starts empty"));
+    return make_error(loaded.message() + (ec ? " (could not move it aside: " + ec.message() + ")"
+                                             : "; the file was kept as " + aside.string() +
+                                                   " and the world starts empty"));
   }
   return world;
 }
@@ -365,10 +414,10 @@ Status SimWorld::save() const {
   out << YAML::Key << "revision" << YAML::Value << revision_;
   out << YAML::Key << "destinations" << YAML::Value << YAML::BeginSeq;
   for (const auto& d : destinations_) {
-    out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << d.name
-        << YAML::Key << "location" << YAML::Value << d.location << YAML::Key << "position"
-        << YAML::Value << YAML::Flow << YAML::BeginSeq << num(d.position.x())
-        << num(d.position.y()) << num(d.position.z()) << YAML::EndSeq << YAML::EndMap;
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << d.name << YAML::Key
+        << "location" << YAML::Value << d.location << YAML::Key << "position" << YAML::Value
+        << YAML::Flow << YAML::BeginSeq << num(d.position.x()) << num(d.position.y())
+        << num(d.position.z()) << YAML::EndSeq << YAML::EndMap;
   }
   out << YAML::EndSeq;
   out << YAML::Key << "objects" << YAML::Value << YAML::BeginSeq;
@@ -464,12 +513,11 @@ Result<int> SimWorld::grasp_at(const Eigen::Vector3d& tool_point, double radius)
     }
   }
   if (!best || best_distance > radius) {
-    return make_error(fmt::format(
-        "nothing to grasp within {:.3f} m of ({:.3f}, {:.3f}, {:.3f}){}", radius, tool_point.x(),
-        tool_point.y(), tool_point.z(),
-        best ? fmt::format("; the nearest object, {}, is {:.3f} m away", describe(*best),
-                           best_distance)
-             : std::string("; the table is empty")));
+    return make_error(fmt::format("nothing to grasp within {:.3f} m of ({:.3f}, {:.3f}, {:.3f}){}",
+                                  radius, tool_point.x(), tool_point.y(), tool_point.z(),
+                                  best ? fmt::format("; the nearest object, {}, is {:.3f} m away",
+                                                     describe(*best), best_distance)
+                                       : std::string("; the table is empty")));
   }
   best->where = WorldObject::Where::Held;
   best->picked_from = best->pose;
@@ -494,8 +542,9 @@ Result<WorldObject> SimWorld::release_at(const Eigen::Vector3d& tool_point) {
   if (into) {
     it->where = WorldObject::Where::Destination;
     it->location = into->location;
-    it->pose.translation() = Eigen::Vector3d(into->position.x(), into->position.y(),
-                                             into->position.z() + it->picked_from.translation().z());
+    it->pose.translation() =
+        Eigen::Vector3d(into->position.x(), into->position.y(),
+                        into->position.z() + it->picked_from.translation().z());
   } else {
     it->where = WorldObject::Where::Table;
     it->location.clear();

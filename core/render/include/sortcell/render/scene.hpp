@@ -73,14 +73,19 @@ struct SyntheticScene {
   SemanticMap truth;  // robot frame
   std::vector<WorldObject> objects;
   std::vector<WorldDestination> destinations;
+  std::vector<scene::WorldBoardSpec> boards;  // calibration boards drawn, with their true poses
 };
+
+// The instances of a world spec's checkerboards (labels 2000 + i).
+std::vector<Instance> board_instances(const std::vector<scene::WorldBoardSpec>& boards);
 
 // Places a spec's objects and destinations in the cell and renders them.
 Result<SyntheticScene> synthesise(const scene::WorldSpec& spec, const CellGeometry& cell,
                                   std::uint64_t seed, const ModelCatalogue& catalogue,
                                   const PlacementOptions& placement, RenderOptions render_options);
 
-// DIR/scene.pcd (binary organised XYZRGBA), DIR/truth.xml, DIR/camera.yaml.
+// DIR/scene.pcd (binary organised XYZRGBA), DIR/truth.xml, DIR/camera.yaml, and with
+// boards DIR/boards.yaml (their true poses: `boards: [{rows, cols, square, T_robot_board}]`).
 Status write_scene(const std::filesystem::path& dir, const SyntheticScene& scene);
 
 // Views for object modelling (`sortcell model build`): the model stands on a table
@@ -96,6 +101,16 @@ Result<std::vector<ModelView>> render_model_views(const ModelCatalogue& catalogu
                                                   const std::string& colour, double scale,
                                                   int count, double distance, double elevation_deg,
                                                   RenderOptions options = {});
+
+// Views for modelling as the paper takes them: the model stands on the table (z = 0) at
+// `object_xy` beside a checkerboard lying at `board.pose`; `count` cameras circle the point
+// between the two at `distance` m, alternating between `elevation_deg` and a steeper
+// `elevation_deg + 25`. Each view's camera.T_robot_camera is its true pose in the table frame;
+// the views' poses in the board frame come from calibrating each view on the board.
+Result<std::vector<ModelView>> render_board_views(
+    const ModelCatalogue& catalogue, const std::string& model, const std::string& colour,
+    double scale, const scene::WorldBoardSpec& board, const Eigen::Vector2d& object_xy, int count,
+    double distance, double elevation_deg, RenderOptions options = {});
 
 // The colour image of an organised cloud (black where there is no return).
 Image colour_image(const Cloud& cloud);

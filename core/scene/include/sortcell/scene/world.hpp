@@ -10,22 +10,27 @@
 //   destinations:
 //     - {name: basket, location: left}
 //     - {name: box, location: right}
+//   boards:                       # optional: calibration checkerboards (drawn, not objects)
+//     - {rows: 7, cols: 10, square: 0.025, pose: {x: 0.55, y: 0.1, z: 0.0005, yaw: 20}}
 //
 // pose: x, y, z in metres (robot frame; z = 0 is the table top, the model frame's
 // origin is put there), roll, pitch, yaw in degrees (R = Rz(yaw) Ry(pitch) Rx(roll)),
 // every key optional (0). `count` and `pose` exclude each other; count defaults
 // to 1. Without `destinations` the world holds baskets left and right (the paper).
+// A board's pose is its printed face (calibration::BoardSpec's board frame: origin at the
+// pattern's centre, z out of the face); a sheet on the table needs z a little above 0
+// (0.0005) so the table does not show through it.
 #pragma once
 
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
-#include <yaml-cpp/yaml.h>
 
 #include "sortcell/result.hpp"
 #include "sortcell/services.hpp"
@@ -34,26 +39,35 @@
 namespace sortcell::scene {
 
 struct WorldObjectSpec {
-  std::string name;                         // apple, banana, carambola, ...
-  std::string colour;                       // empty = the model's own
-  std::string size;                         // big, small or empty
-  std::string model;                        // explicit model id, empty = by name/colour
+  std::string name;    // apple, banana, carambola, ...
+  std::string colour;  // empty = the model's own
+  std::string size;    // big, small or empty
+  std::string model;   // explicit model id, empty = by name/colour
   int count = 1;
-  std::optional<Eigen::Isometry3d> pose;    // explicit pose (then count == 1)
+  std::optional<Eigen::Isometry3d> pose;  // explicit pose (then count == 1)
   double scale = 1.0;
-  int line = 0;                             // where it was written, for messages
+  int line = 0;  // where it was written, for messages
 };
 
 struct WorldDestinationSpec {
-  std::string name = "basket";              // basket, box, bin, tray
-  std::string location;                     // left, right, back, front
+  std::string name = "basket";  // basket, box, bin, tray
+  std::string location;         // left, right, back, front
+};
+
+// A printed checkerboard of rows x cols squares (render::make_checkerboard).
+struct WorldBoardSpec {
+  int rows = 7;
+  int cols = 10;
+  double square = 0.025;                                   // m
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // board frame -> robot frame
 };
 
 struct WorldSpec {
   std::vector<WorldObjectSpec> objects;
   std::vector<WorldDestinationSpec> destinations;
+  std::vector<WorldBoardSpec> boards;
   std::optional<std::uint64_t> seed;
-  std::filesystem::path file;               // empty when built in code
+  std::filesystem::path file;  // empty when built in code
 };
 
 // Errors read `FILE:LINE:COL: error: message`.
@@ -117,7 +131,7 @@ class SimWorld final : public World {
 };
 
 // Pose helpers shared with the renderer: z-up Euler angles in degrees.
-Eigen::Isometry3d pose_from_xyz_rpy(double x, double y, double z, double roll_deg,
-                                    double pitch_deg, double yaw_deg);
+Eigen::Isometry3d pose_from_xyz_rpy(double x, double y, double z, double roll_deg, double pitch_deg,
+                                    double yaw_deg);
 
 }  // namespace sortcell::scene

@@ -1,0 +1,25 @@
+# sortcell::calibration: the checkerboard calibration behind `sortcell calibrate` (camera
+# extrinsic, view poses for object modelling). OpenCV is private to this library.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
+
+add_library(sortcell_calibration SHARED src/checkerboard.cpp)
+add_library(sortcell::calibration ALIAS sortcell_calibration)
+target_include_directories(sortcell_calibration PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(sortcell_calibration
+  PUBLIC sortcell::interfaces
+  PRIVATE opencv_core opencv_imgproc opencv_calib3d)
+set_target_properties(sortcell_calibration PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR} EXPORT_NAME calibration)
+sortcell_target_defaults(sortcell_calibration)
+install(TARGETS sortcell_calibration LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+if(SORTCELL_BUILD_TESTS)
+  add_executable(test_calibration tests/test_checkerboard.cpp)
+  target_link_libraries(test_calibration PRIVATE sortcell_calibration sortcell_render doctest::doctest)
+  sortcell_target_defaults(test_calibration)
+  add_test(NAME calibration.unit COMMAND test_calibration)
+  set_tests_properties(calibration.unit PROPERTIES LABELS unit)
+endif()
