@@ -1,6 +1,7 @@
 # sortcell::program: intention interpretation (rules + map -> passing points)
 # and the executor (execution matrix -> JointBus).
-add_library(sortcell_program SHARED src/intention.cpp src/executor.cpp)
+add_library(sortcell_program SHARED src/intention.cpp src/executor.cpp src/safety.cpp
+  src/stop_signal.cpp)
 add_library(sortcell::program ALIAS sortcell_program)
 set_target_properties(sortcell_program PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
@@ -8,13 +9,15 @@ set_target_properties(sortcell_program PROPERTIES
 target_include_directories(sortcell_program PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(sortcell_program PUBLIC sortcell::interfaces sortcell::kinematics)
+target_link_libraries(sortcell_program PUBLIC sortcell::interfaces sortcell::kinematics
+  PRIVATE sortcell::canopen)  # the bus capabilities (sortcell/bus/*.hpp)
 sortcell_target_defaults(sortcell_program)
 install(TARGETS sortcell_program LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 if(SORTCELL_BUILD_TESTS)
-  add_executable(test_program tests/test_main.cpp tests/test_intention.cpp tests/test_executor.cpp)
+  add_executable(test_program tests/test_main.cpp tests/test_intention.cpp tests/test_executor.cpp
+    tests/test_safety.cpp tests/test_stop.cpp)
   target_link_libraries(test_program PRIVATE sortcell_program doctest::doctest)
   target_compile_definitions(test_program PRIVATE
     SORTCELL_ARM_URDF="${PROJECT_SOURCE_DIR}/configs/arm/sortcell_arm.urdf"

@@ -1,7 +1,9 @@
 // JointBus `simulator`: a kinematic simulation of the arm's joints with
 // velocity and acceleration limits (synchronised trapezoidal profiles), a
 // gripper that grasps and drops objects of the simulated World, fault
-// injection, and an emergency stop. Time is the kernel clock's.
+// injection, and an emergency stop. The rows of one motion blend: pass() goes
+// through a target at constant speed without stopping. Time is the kernel
+// clock's, advanced in control periods (`step`), so a stop is seen within one.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -10,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "sortcell/bus/blended_motion.hpp"
 #include "sortcell/bus/emergency.hpp"
 #include "sortcell/canopen/fault_injection.hpp"
 #include "sortcell/joint_bus.hpp"
@@ -25,16 +28,19 @@ std::string fixed(double v, int digits = 3) {
   return buf;
 }
 
-// One joint's trapezoidal profile stretched to the move's total time.
+// One joint's trapezoidal profile stretched to the move's total time, or
+// (linear) constant speed through the target, for a blended row.
 struct Profile {
   double from = 0, distance = 0, sign = 1, accel = 1, cruise = 0, total = 0;
+  bool linear = false;
 
   // Shortest time for `d` with limits v, a.
   static double min_time(double d, double v, double a) {
     if (d <= 0) return 0;
     return d <= v * v / a ? 2 * std::sqrt(d / a) : d / v + v / a;
   }
-  Profile(double q0, double q1, double a, double total_time) : from(q0), accel(a), total(total_time) {
+  Profile(double q0, double q1, double a, double total_time)
+      : from(q0), accel(a), total(total_time) {
     distance = std::abs(q1 - q0);
     sign = q1 >= q0 ? 1 : -1;
     if (distance <= 0 || total <= 0) return;
@@ -44,6 +50,7 @@ struct Profile {
   double at(double t) const {
     if (distance <= 0 || total <= 0 || t >= total) return from + sign * distance;
     if (t <= 0) return from;
+    if (linear) return from + sign * distance * t / total;
     const double ta = cruise / accel;
     double s;
     if (t < ta) {
@@ -57,22 +64,26 @@ struct Profile {
   }
 };
 
-class Simulator final : public JointBus, public bus::EmergencyStop {
+class Simulator final : public JointBus, public bus::EmergencyStop, public bus::BlendedMotion {
  public:
   static ParamSpecs parameters() {
     return {
         param_node("joints",
                    "joints when the cell has no arm model: [{name, lower, upper, velocity, "
                    "acceleration}] (rad, rad/s, rad/s^2)"),
-        param_doubles("initial", {}, "initial joint positions (default: 0 clamped into the limits)"),
+        param_doubles("initial", {},
+                      "initial joint positions (default: 0 clamped into the limits)"),
         param_bool("realtime", false,
-                   "wait on the clock in small steps as a real arm would; false: the clock "
-                   "jumps by each motion's time"),
-        param_double("step", 0.01, 0.001, 0.1, "time step of realtime motion (s)"),
+                   "on the real clock, wait in steps as a real arm would; false: motion takes "
+                   "no wall time (on the simulated clock motion always advances in steps)"),
+        param_double("step", 0.01, 0.001, 0.1,
+                     "control period: motion advances in steps of this, and a stop request is "
+                     "seen within one (s)"),
         param_double("speed_scale", 1.0, 0.01, 1.0,
                      "fraction of the velocity and acceleration limits that moves use"),
-        param_double("grasp_radius", 0.04, 0.001, 0.3,
-                     "closing the gripper grasps an object within this distance of the tool point (m)"),
+        param_double(
+            "grasp_radius", 0.04, 0.001, 0.3,
+            "closing the gripper grasps an object within this distance of the tool point (m)"),
         param_double("gripper_time", 0.5, 0.0, 10.0, "time to open or close the gripper (s)"),
         param_double("response_timeout", 0.1, 0.001, 10.0,
                      "a joint that has not answered for this long is reported lost (s)"),
@@ -92,6 +103,10 @@ class Simulator final : public JointBus, public bus::EmergencyStop {
     estop_.store(true);
   }
 
+  Status pass(const std::vector<double>& target, double duration) override {
+    return guarded("pass", [&] { return motion(target, duration, true); });
+  }
+
  protected:
   Status on_configure(const Context& ctx, const Params& p) override {
     if (ctx.kinematics) {
@@ -104,7 +119,8 @@ class Simulator final : public JointBus, public bus::EmergencyStop {
       limits_ = std::move(*parsed);
     }
     if (limits_.empty())
-      return make_error("simulator: no joints: the cell has no arm model and no 'joints' parameter");
+      return make_error(
+          "simulator: no joints: the cell has no arm model and no 'joints' parameter");
     for (const auto& j : limits_) {
       if (!(j.upper >= j.lower) || !(j.velocity > 0) || !(j.acceleration > 0))
         return make_error("simulator: joint '" + j.name +
@@ -129,7 +145,8 @@ class Simulator final : public JointBus, public bus::EmergencyStop {
     gripper_time_ = p.get_double("gripper_time");
     response_timeout_ = p.get_double("response_timeout");
     following_window_ = p.get_double("following_window");
-    auto faults = canopen::parse_injected_faults(p.get_node("faults"), "simulator parameter 'faults'");
+    auto faults =
+        canopen::parse_injected_faults(p.get_node("faults"), "simulator parameter 'faults'");
     if (!faults) return faults.error();
     injected_ = std::move(*faults);
     for (const auto& f : injected_)
@@ -140,9 +157,11 @@ class Simulator final : public JointBus, public bus::EmergencyStop {
       gripper_closed_ = holding_ = true;  // a restart with an object in the hand
     }
     if (!ctx.kinematics || !ctx.world)
-      log().debug("grasping unavailable: the cell has no {}", ctx.kinematics ? "simulated world" : "arm model");
-    log().info("simulating {} joints ({}){}", limits_.size(), joint_names(),
-               injected_.empty() ? "" : ", with " + std::to_string(injected_.size()) + " injected faults");
+      log().debug("grasping unavailable: the cell has no {}",
+                  ctx.kinematics ? "simulated world" : "arm model");
+    log().info(
+        "simulating {} joints ({}){}", limits_.size(), joint_names(),
+        injected_.empty() ? "" : ", with " + std::to_string(injected_.size()) + " injected faults");
     return {};
   }
 
@@ -155,31 +174,44 @@ class Simulator final : public JointBus, public bus::EmergencyStop {
   }
 
   Status do_move(const std::vector<double>& target, double duration) override {
+    return motion(target, duration, false);
+  }
+
+  // A rest-to-rest move on synchronised trapezoids, or (through) a blended row
+  // at constant speed that leaves the joints moving into the next one.
+  Status motion(const std::vector<double>& target, double duration, bool through) {
     std::unique_lock lock(mutex_);
     absorb_estop();
     if (!faults_.empty()) return make_error(fault_refusal("move"));
-    if (!enabled_) return make_error("simulator: motion refused: the bus is not enabled (call enable())");
+    if (!enabled_)
+      return make_error("simulator: motion refused: the bus is not enabled (call enable())");
     if (target.size() != limits_.size())
       return make_error("simulator: a move needs " + std::to_string(limits_.size()) +
-                        " joint values (" + joint_names() + "), got " + std::to_string(target.size()));
+                        " joint values (" + joint_names() + "), got " +
+                        std::to_string(target.size()));
     for (std::size_t i = 0; i < target.size(); ++i) {
       const auto& j = limits_[i];
       if (!std::isfinite(target[i]) || target[i] < j.lower - 1e-9 || target[i] > j.upper + 1e-9)
         return make_error("simulator: target " + fixed(target[i]) + " of joint '" + j.name +
-                          "' is outside its limits [" + fixed(j.lower) + ", " + fixed(j.upper) + "]");
+                          "' is outside its limits [" + fixed(j.lower) + ", " + fixed(j.upper) +
+                          "]");
     }
     if (!std::isfinite(duration) || duration < 0)
       return make_error("simulator: a move's duration must be >= 0 s");
     ++moves_;
     const std::vector<double> start = positions_;
+    through = through && duration > 0;
     double total = duration;
-    for (std::size_t i = 0; i < target.size(); ++i)
-      total = std::max(total, Profile::min_time(std::abs(target[i] - start[i]),
-                                                limits_[i].velocity * speed_scale_,
-                                                limits_[i].acceleration * speed_scale_));
+    for (std::size_t i = 0; i < target.size(); ++i) {
+      const double d = std::abs(target[i] - start[i]), v = limits_[i].velocity * speed_scale_;
+      total = std::max(
+          total, through ? d / v : Profile::min_time(d, v, limits_[i].acceleration * speed_scale_));
+    }
     std::vector<Profile> profiles;
-    for (std::size_t i = 0; i < target.size(); ++i)
+    for (std::size_t i = 0; i < target.size(); ++i) {
       profiles.emplace_back(start[i], target[i], limits_[i].acceleration * speed_scale_, total);
+      profiles.back().linear = through;
+    }
 
     const double t0 = context().clock->now();
     const Event event = next_event(t0, total, profiles);
@@ -193,23 +225,30 @@ class Simulator final : public JointBus, public bus::EmergencyStop {
     });
     lock.lock();
     moving_ = false;
+    velocities_.assign(target.size(), 0.0);
     for (std::size_t i = 0; i < profiles.size(); ++i)
-      positions_[i] = frozen(event, i, reached) ? profiles[i].at(event.frozen_at) : profiles[i].at(reached);
+      positions_[i] =
+          frozen(event, i, reached) ? profiles[i].at(event.frozen_at) : profiles[i].at(reached);
     if (reached + 1e-12 < end) {  // interrupted by stop() or an emergency stop
       stop_requested_ = false;
       absorb_estop();
       enabled_ = false;
       if (!faults_.empty()) return make_error(fault_refusal("move"));
-      return make_error("simulator: the move was stopped at t = " + fixed(context().clock->now()) + " s");
+      return make_error("simulator: the move was stopped at t = " + fixed(context().clock->now()) +
+                        " s");
     }
     if (event.fault) {
       faults_.push_back(Fault{event.joint, event.reason, context().clock->now()});
       enabled_ = false;  // quick stop of every joint
-      log().error("fault on {}: {}; every joint stopped", event.joint.empty() ? "the bus" : event.joint,
-                  event.reason);
-      return make_error("simulator: " + describe(faults_.back()) + "; every joint stopped, call reset()");
+      log().error("fault on {}: {}; every joint stopped",
+                  event.joint.empty() ? "the bus" : event.joint, event.reason);
+      return make_error("simulator: " + describe(faults_.back()) +
+                        "; every joint stopped, call reset()");
     }
     positions_ = target;
+    if (through && total > 0)
+      for (std::size_t i = 0; i < target.size(); ++i)
+        velocities_[i] = (target[i] - start[i]) / total;
     return {};
   }
 
@@ -235,10 +274,12 @@ class Simulator final : public JointBus, public bus::EmergencyStop {
     } else if (!close && holding_) {
       auto released = world->release_at(tool);
       holding_ = false;
-      if (!released) return make_error("simulator: dropping the held object failed: " + released.message());
+      if (!released)
+        return make_error("simulator: dropping the held object failed: " + released.message());
       log().info("dropped object {} {}", released->id,
-                 released->where == WorldObject::Where::Destination ? "into the " + released->location + " destination"
-                                                                   : std::string("onto the table"));
+                 released->where == WorldObject::Where::Destination
+                     ? "into the " + released->location + " destination"
+                     : std::string("onto the table"));
     }
     return {};
   }
@@ -248,7 +289,8 @@ class Simulator final : public JointBus, public bus::EmergencyStop {
     absorb_estop();
     JointState s;
     s.positions = positions_;
-    s.velocities.assign(positions_.size(), 0.0);
+    s.velocities = velocities_;
+    s.velocities.resize(positions_.size(), 0.0);
     s.enabled = enabled_ && faults_.empty();
     s.moving = moving_;
     s.gripper_closed = gripper_closed_;
@@ -261,14 +303,14 @@ class Simulator final : public JointBus, public bus::EmergencyStop {
     std::lock_guard lock(mutex_);
     if (moving_) stop_requested_ = true;  // the moving thread stops at its next step
     enabled_ = false;
+    velocities_.assign(positions_.size(), 0.0);
     return {};
   }
 
   Status do_reset() override {
     std::lock_guard lock(mutex_);
     absorb_estop();
-    if (!faults_.empty())
-      log().info("reset: clearing {} fault(s), re-enabling", faults_.size());
+    if (!faults_.empty()) log().info("reset: clearing {} fault(s), re-enabling", faults_.size());
     faults_.clear();
     enabled_ = true;
     return {};
@@ -279,9 +321,9 @@ class Simulator final : public JointBus, public bus::EmergencyStop {
   struct Event {
     bool fault = false;
     std::string joint, reason;
-    int index = -1;            // the joint it freezes, -1 for none
-    double frozen_at = 0;      // move time at which that joint stops following
-    double detected = 0;       // move time at which the bus notices and stops everything
+    int index = -1;        // the joint it freezes, -1 for none
+    double frozen_at = 0;  // move time at which that joint stops following
+    double detected = 0;   // move time at which the bus notices and stops everything
   };
 
   Event next_event(double t0, double total, const std::vector<Profile>& profiles) {
@@ -310,7 +352,8 @@ class Simulator final : public JointBus, public bus::EmergencyStop {
           break;
         case InjectedFault::Kind::Silent:
           e.detected = at + response_timeout_;
-          e.reason = "the joint stopped responding (no answer within " + fixed(response_timeout_) + " s)";
+          e.reason =
+              "the joint stopped responding (no answer within " + fixed(response_timeout_) + " s)";
           break;
         case InjectedFault::Kind::LostCommand:
           e.detected = at + response_timeout_;
@@ -359,7 +402,7 @@ class Simulator final : public JointBus, public bus::EmergencyStop {
     double done = 0;
     while (done < seconds - 1e-12) {
       if (stop_requested_.load() || estop_.load() || context().stopping()) break;
-      const double dt = realtime_ ? std::min(step_, seconds - done) : seconds - done;
+      const double dt = std::min(step_, seconds - done);  // one control period
       clock.sleep_for(dt);
       done += dt;
       update(done);
@@ -414,16 +457,22 @@ class Simulator final : public JointBus, public bus::EmergencyStop {
                         ": expected a list of {name, lower, upper, velocity, acceleration}");
     for (const auto& j : node) {
       if (!j.IsMap() || !j["name"])
-        return make_error("simulator parameter 'joints'" + where(j) + ": each joint needs a 'name'");
+        return make_error("simulator parameter 'joints'" + where(j) +
+                          ": each joint needs a 'name'");
       JointLimit limit;
       try {
         for (const auto& kv : j) {
           const auto key = kv.first.as<std::string>();
-          if (key == "name") limit.name = kv.second.as<std::string>();
-          else if (key == "lower") limit.lower = kv.second.as<double>();
-          else if (key == "upper") limit.upper = kv.second.as<double>();
-          else if (key == "velocity") limit.velocity = kv.second.as<double>();
-          else if (key == "acceleration") limit.acceleration = kv.second.as<double>();
+          if (key == "name")
+            limit.name = kv.second.as<std::string>();
+          else if (key == "lower")
+            limit.lower = kv.second.as<double>();
+          else if (key == "upper")
+            limit.upper = kv.second.as<double>();
+          else if (key == "velocity")
+            limit.velocity = kv.second.as<double>();
+          else if (key == "acceleration")
+            limit.acceleration = kv.second.as<double>();
           else
             return make_error("simulator parameter 'joints'" + where(kv.first) + ": unknown key '" +
                               key + "'; expected name, lower, upper, velocity, acceleration");
@@ -443,7 +492,7 @@ class Simulator final : public JointBus, public bus::EmergencyStop {
   std::vector<InjectedFault> injected_;
 
   std::mutex mutex_;  // guards the state below; never held while the clock runs
-  std::vector<double> positions_;
+  std::vector<double> positions_, velocities_;
   bool enabled_ = false, gripper_closed_ = false, holding_ = false, moving_ = false;
   std::vector<Fault> faults_;
   int moves_ = 0;

@@ -1,7 +1,11 @@
 #include "sortcell/bus/emergency.hpp"
 
+#include "sortcell/bus/blended_motion.hpp"
+
 namespace sortcell::bus {
 
-EmergencyStop::~EmergencyStop() = default;  // one home for the type information
+// One home for the type information of the bus capabilities (dynamic_cast across libraries).
+EmergencyStop::~EmergencyStop() = default;
+BlendedMotion::~BlendedMotion() = default;
 
 }  // namespace sortcell::bus

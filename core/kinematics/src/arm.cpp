@@ -396,8 +396,10 @@ Result<std::vector<std::vector<double>>> solve_path(const Kinematics& arm,
 }
 
 std::string format_point(const Eigen::Vector3d& p) {
+  // No "-0.000": a coordinate that rounds to zero is zero.
+  auto shown = [](double v) { return std::abs(v) < 0.0005 ? 0.0 : v; };
   char buf[96];
-  std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f)", p.x(), p.y(), p.z());
+  std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f)", shown(p.x()), shown(p.y()), shown(p.z()));
   return buf;
 }
 

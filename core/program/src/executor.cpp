@@ -6,16 +6,10 @@
 #include <cmath>
 #include <string>
 
+#include "sortcell/bus/blended_motion.hpp"
+
 namespace sortcell::program {
 namespace {
-
-std::string row_name(std::size_t index, const MatrixRow& row) {
-  std::string s = "row " + std::to_string(index + 1);
-  if (row.source_line > 0) s += " (line " + std::to_string(row.source_line);
-  if (!row.note.empty()) s += (row.source_line > 0 ? ", " : " (") + row.note;
-  if (row.source_line > 0 || !row.note.empty()) s += ")";
-  return s;
-}
 
 // The active faults of the bus in words, for an error that stopped a row.
 std::string faults_of(JointBus& bus) {
@@ -93,6 +87,15 @@ Status Executor::run(const ExecutionMatrix& matrix, JointBus& bus, Clock& clock,
     }
   }
   if (auto valid = validate(matrix, joints); !valid) return valid;
+  if (options_.arm && options_.cell) {
+    const auto violations = check_motion(matrix, *options_.arm, *options_.cell, options_.limits);
+    if (!violations.empty()) {
+      std::string why = "motion refused, nothing was run:";
+      for (const auto& v : violations) why += "\n  " + v.message;
+      return make_error(why);
+    }
+  }
+  auto* blending = dynamic_cast<bus::BlendedMotion*>(&bus);
 
   for (std::size_t i = 0; i < matrix.rows.size(); ++i) {
     const MatrixRow& row = matrix.rows[i];
@@ -110,7 +113,8 @@ Status Executor::run(const ExecutionMatrix& matrix, JointBus& bus, Clock& clock,
       case kCheckEnd:
         break;
       case kCheckMove:
-        done = bus.move(row.joints, row.duration);
+        done = blending && blends_into_next(matrix, i) ? blending->pass(row.joints, row.duration)
+                                                       : bus.move(row.joints, row.duration);
         break;
       case kCheckHand:
         done = bus.gripper(row.value > 0.5);
@@ -133,6 +137,8 @@ Status Executor::run(const ExecutionMatrix& matrix, JointBus& bus, Clock& clock,
     if (!done) {
       const std::string faults = faults_of(bus);
       (void)bus.stop();
+      if (stopping(stop) && faults.empty())
+        return make_error("stopped on request during " + row_name(i, row) + "; the arm is halted");
       return make_error(row_name(i, row) + ": " + done.message() + faults);
     }
     ++rows_done_;

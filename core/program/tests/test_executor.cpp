@@ -107,11 +107,13 @@ TEST_CASE("a matrix runs row by row on the bus and on the clock") {
     Rig rig(simulator);
     const ExecutionMatrix m = program_matrix(*rig.arm);
     int pauses = 0;
-    Executor executor({[&](const MatrixRow&) {
-                         ++pauses;
-                         return Status();
-                       },
-                       0.05});
+    Executor::Options options;
+    options.on_pause = [&](const MatrixRow&) {
+      ++pauses;
+      return Status();
+    };
+    options.timer_slice = 0.05;
+    Executor executor(options);
     std::vector<int> codes;
     auto status = executor.run(m, *rig.bus, rig.clock, nullptr,
                                [&](const MatrixRow& r) { codes.push_back(r.check_code); });

@@ -236,10 +236,12 @@ class Compiler {
     const double length = (to.translation() - from.translation()).norm();
     const double turn = qa.angularDistance(qb);
     double speed = ins.speed.value_or(options_.linear_speed);
+    double slower = 1.0;  // time stretch that keeps the joints' accelerations in their limits
     for (int attempt = 0; attempt < 6; ++attempt) {
       const Profile p = synchronised(
           {length, turn}, {speed, options_.angular_speed * speed / options_.linear_speed},
-          {options_.linear_acceleration, options_.angular_acceleration});
+          {options_.linear_acceleration / (slower * slower),
+           options_.angular_acceleration / (slower * slower)});
       int n = static_cast<int>(std::ceil(p.T / options_.row_time - 1e-9));
       n = std::max({n, 1, static_cast<int>(std::ceil(length / options_.line_step - 1e-9)),
                     static_cast<int>(std::ceil(turn / 0.05 - 1e-9))});
@@ -249,7 +251,9 @@ class Compiler {
       std::vector<MatrixRow> rows;
       rows.reserve(n);
       std::vector<double> previous = *current_;
-      double worst = 0.0;  // largest joint speed / its limit
+      double worst = 0.0;               // largest joint speed / its limit
+      double worst_acceleration = 0.0;  // largest joint acceleration / its limit
+      std::vector<double> velocity(limits_.size(), 0.0);
       for (int k = 1; k <= n; ++k) {
         const double s = k == n ? 1.0 : p.at(p.T * k / n);
         Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
@@ -275,7 +279,18 @@ class Compiler {
                   ins.column);
             return;
           }
-          if (dt > 0) worst = std::max(worst, jump / (dt * limits_[i].velocity));
+          if (dt > 0) {
+            worst = std::max(worst, jump / (dt * limits_[i].velocity));
+            // The rows blend: speed changes from row to row (from rest at the first,
+            // to rest after the last), as the safety check counts it.
+            const double v = ((*q)[i] - previous[i]) / dt;
+            const double change =
+                k == 1 ? std::abs(v) / (0.5 * dt) : std::abs(v - velocity[i]) / dt;
+            const double stop = k == n ? std::abs(v) / (0.5 * dt) : 0.0;
+            worst_acceleration =
+                std::max(worst_acceleration, std::max(change, stop) / limits_[i].acceleration);
+            velocity[i] = v;
+          }
         }
         MatrixRow r = row(kCheckMove, ins);
         r.joints = *q;
@@ -283,7 +298,7 @@ class Compiler {
         previous = std::move(*q);
         rows.push_back(std::move(r));
       }
-      if (worst <= 1.0 + 1e-9 || attempt == 5) {
+      if ((worst <= 1.0 + 1e-9 && worst_acceleration <= 1.0 + 1e-9) || attempt == 5) {
         if (worst > 1.0 + 1e-9) {
           for (auto& r : rows) r.duration *= worst;  // last resort: slower rows
         }
@@ -293,7 +308,10 @@ class Compiler {
         current_ = previous;
         return;
       }
-      speed /= worst * 1.05;  // a joint would be too fast: slow the whole line down
+      // A joint would be too fast or accelerate too hard: slow the whole line down.
+      const double stretch = std::max({1.0, worst, std::sqrt(worst_acceleration)}) * 1.05;
+      speed /= stretch;
+      if (worst_acceleration > 1.0 + 1e-9) slower *= stretch;
     }
   }
 

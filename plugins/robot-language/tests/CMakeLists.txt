@@ -1,5 +1,5 @@
 add_executable(test_robot_language test_main.cpp test_parser.cpp test_compiler.cpp)
-target_link_libraries(test_robot_language PRIVATE robot_language_core doctest::doctest)
+target_link_libraries(test_robot_language PRIVATE robot_language_core sortcell::program doctest::doctest)
 target_compile_definitions(test_robot_language PRIVATE
   SORTCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sortcell_target_defaults(test_robot_language)

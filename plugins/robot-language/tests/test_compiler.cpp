@@ -8,6 +8,7 @@
 #include "compiler.hpp"
 #include "emitter.hpp"
 #include "sortcell/kinematics/arm.hpp"
+#include "sortcell/program/safety.hpp"
 
 using namespace sortcell;
 using namespace sortcell::robot_language;
@@ -47,7 +48,8 @@ double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
 
 // Checks what every compiled program must satisfy: passing points reached,
 // lines straight, joint speeds within limits.
-void check_matrix(const ParsedProgram& parsed, const ExecutionMatrix& m) {
+void check_matrix(const ParsedProgram& parsed, const ExecutionMatrix& m,
+                  const program::MotionLimits& safety = {}) {
   const auto limits = arm().joints();
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   std::vector<double> previous;
@@ -84,6 +86,15 @@ void check_matrix(const ParsedProgram& parsed, const ExecutionMatrix& m) {
     if (!previous.empty()) position = arm().forward(previous).translation();
   }
   CHECK(r == m.rows.size());
+  // Safe motion with the default cell's limits: joint accelerations of the blended
+  // rows too, the table, the baskets and the workspace.
+  CellGeometry cell;
+  cell.slots = {{"left", {0.35, 0.65, 0.0}},
+                {"right", {0.35, -0.65, 0.0}},
+                {"back", {-0.45, 0.0, 0.0}},
+                {"front", {0.95, 0.0, 0.0}}};
+  const auto refused = program::check_motion(m, arm(), cell, safety);
+  CHECK_MESSAGE(refused.empty(), (refused.empty() ? "" : refused.front().message));
 }
 
 }  // namespace
@@ -115,7 +126,18 @@ TEST_CASE("MOVEL rows stay on the line, MOVEP and MOVEJ rows follow a trapezoid"
       "MOVEL X 0.80 Y 0.35 Z 0.05\nMOVEJ 10 30 80 0 70 0 V 100\nMOVEP X -0.45 Y 0 Z 0.15\nEND\n";
   auto m = compile_source(source, "t.rl", &arm(), options());
   REQUIRE_MESSAGE(m.ok(), (m.ok() ? "" : m.message()));
-  check_matrix(parse_program(source, "t.rl"), *m);
+  // The last MOVEP swings the arm over its top to the back slot, 1.6 m up:
+  // above the default workspace (1.1 m), so it needs a taller one.
+  program::MotionLimits tall;
+  tall.workspace_min = Eigen::Vector3d(-1.5, -1.5, 0.0);
+  tall.workspace_max = Eigen::Vector3d(1.5, 1.5, 2.0);
+  check_matrix(parse_program(source, "t.rl"), *m, tall);
+  CellGeometry cell;
+  const auto refused = program::check_motion(*m, arm(), cell, {});
+  REQUIRE_FALSE(refused.empty());
+  CHECK(refused.front().message.find("(line 7, MOVEP X -0.45 Y 0 Z 0.15): the tool at (") !=
+        std::string::npos);
+  CHECK(refused.front().message.find("leaves the workspace") != std::string::npos);
 
   // The MOVEJ rows: speed rises, then falls (a trapezoid, not a jump).
   std::vector<double> speeds;

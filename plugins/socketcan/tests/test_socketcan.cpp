@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <random>
 
 #include "sortcell/bus/emergency.hpp"
@@ -21,10 +22,14 @@ namespace cia = sortcell::canopen::cia402;
 namespace {
 
 const std::string kJoints =
-    "joints: [{name: a, node_id: 5, counts_per_radian: 10000, lower: -3, upper: 3, velocity: 1.0, acceleration: 2.0},"
-    " {name: b, node_id: 6, counts_per_radian: 4000, direction: -1, lower: -2, upper: 2, velocity: 0.5, acceleration: 1.0}]";
+    "joints: [{name: a, node_id: 5, counts_per_radian: 10000, lower: -3, upper: 3, velocity: 1.0, "
+    "acceleration: 2.0},"
+    " {name: b, node_id: 6, counts_per_radian: 4000, direction: -1, lower: -2, upper: 2, velocity: "
+    "0.5, acceleration: 1.0}]";
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 // A bus whose drives the test can reach: the network stays with the test.
 struct Rig {
@@ -61,7 +66,8 @@ struct Rig {
     std::vector<Sdo> out;
     for (const auto& f : network->from_master())
       if (f.can_id == kSdoRx + node)
-        if (auto s = decode_sdo(f, false); s && s->kind == Sdo::Kind::DownloadRequest) out.push_back(*s);
+        if (auto s = decode_sdo(f, false); s && s->kind == Sdo::Kind::DownloadRequest)
+          out.push_back(*s);
     return out;
   }
   // Lets simulated time pass on the network alone (the host is silent meanwhile).
@@ -71,7 +77,8 @@ struct Rig {
   }
 };
 
-bool wrote(const std::vector<Sdo>& writes, std::uint16_t index, std::uint8_t sub, std::uint32_t value) {
+bool wrote(const std::vector<Sdo>& writes, std::uint16_t index, std::uint8_t sub,
+           std::uint32_t value) {
   return std::any_of(writes.begin(), writes.end(), [&](const Sdo& s) {
     return s.index == index && s.subindex == sub && s.value == value;
   });
@@ -80,7 +87,8 @@ bool wrote(const std::vector<Sdo>& writes, std::uint16_t index, std::uint8_t sub
 }  // namespace
 
 TEST_CASE("socketcan: the start-up sequence configures every drive and starts the network") {
-  Rig rig("host_node_id: 100, heartbeat_timeout: 0.35, drive_heartbeat: 0.1, following_window: 0.01");
+  Rig rig(
+      "host_node_id: 100, heartbeat_timeout: 0.35, drive_heartbeat: 0.1, following_window: 0.01");
   REQUIRE_MESSAGE(rig.configured.ok(), (rig.configured.ok() ? "" : rig.configured.message()));
   const auto& sent = rig.network->from_master();
   REQUIRE(sent.size() > 10);
@@ -88,9 +96,9 @@ TEST_CASE("socketcan: the start-up sequence configures every drive and starts th
   for (std::uint8_t node : {5, 6}) {
     INFO("node " << int(node));
     const auto w = rig.downloads(node);
-    CHECK(wrote(w, cia::kProducerHeartbeat, 0, 100));                    // 100 ms
-    CHECK(wrote(w, cia::kConsumerHeartbeat, 1, (100u << 16) | 350u));     // host 100, 350 ms
-    CHECK(wrote(w, cia::kModesOfOperation, 0, 1));                       // profile position
+    CHECK(wrote(w, cia::kProducerHeartbeat, 0, 100));                  // 100 ms
+    CHECK(wrote(w, cia::kConsumerHeartbeat, 1, (100u << 16) | 350u));  // host 100, 350 ms
+    CHECK(wrote(w, cia::kModesOfOperation, 0, 1));                     // profile position
     CHECK(wrote(w, cia::kRpdo1Map, 1, 0x60400010));
     CHECK(wrote(w, cia::kRpdo1Map, 2, 0x607A0020));
     CHECK(wrote(w, cia::kTpdo1Map, 1, 0x60410010));
@@ -101,8 +109,11 @@ TEST_CASE("socketcan: the start-up sequence configures every drive and starts th
   }
   CHECK(rig.drive(5).read(cia::kFollowingWindow, 0) == 100u);  // 0.01 rad * 10000
   CHECK(rig.drive(6).read(cia::kFollowingWindow, 0) == 40u);
-  const bool nmt_start = std::any_of(sent.begin(), sent.end(), [](const canopen::Frame& f) { return to_candump(f) == "000#0100"; });
-  const bool host_beat = std::any_of(sent.begin(), sent.end(), [](const canopen::Frame& f) { return to_candump(f) == "764#05"; });
+  const bool nmt_start = std::any_of(sent.begin(), sent.end(), [](const canopen::Frame& f) {
+    return to_candump(f) == "000#0100";
+  });
+  const bool host_beat = std::any_of(
+      sent.begin(), sent.end(), [](const canopen::Frame& f) { return to_candump(f) == "764#05"; });
   CHECK(nmt_start);
   CHECK(host_beat);
   // Enable: shutdown, switch on, enable operation through the controlword.
@@ -112,7 +123,8 @@ TEST_CASE("socketcan: the start-up sequence configures every drive and starts th
     std::vector<std::uint32_t> cws;
     for (const auto& s : rig.downloads(node))
       if (s.index == cia::kControlword) cws.push_back(s.value);
-    CHECK(cws == std::vector<std::uint32_t>{cia::kCwShutdown, cia::kCwSwitchOn, cia::kCwEnableOperation});
+    CHECK(cws ==
+          std::vector<std::uint32_t>{cia::kCwShutdown, cia::kCwSwitchOn, cia::kCwEnableOperation});
   }
 }
 
@@ -161,7 +173,8 @@ TEST_CASE("socketcan: EMCY from a drive stops every drive and is reported; reset
   Rig rig;
   REQUIRE(rig.configured.ok());
   REQUIRE(rig.bus->enable().ok());
-  rig.drive(6).fail_at(SimulatedDrive::Failure::Error, std::nullopt, 0.3 + rig.env.clock().now(), kEmcyOverCurrent);
+  rig.drive(6).fail_at(SimulatedDrive::Failure::Error, std::nullopt, 0.3 + rig.env.clock().now(),
+                       kEmcyOverCurrent);
   auto r = rig.bus->move({2.0, 0.0}, 0.0);
   REQUIRE_FALSE(r.ok());
   CHECK(contains(r.message(), "joint 'b' (node 6)"));
@@ -191,7 +204,8 @@ TEST_CASE("socketcan: a drive reporting FAULT in its statusword is a fault even 
   Rig rig;
   REQUIRE(rig.configured.ok());
   REQUIRE(rig.bus->enable().ok());
-  canopen::Frame tpdo = make_frame(kTpdo1 + 5, {0x18, 0x02, 0, 0, 0, 0});  // statusword 0x0218: fault
+  canopen::Frame tpdo =
+      make_frame(kTpdo1 + 5, {0x18, 0x02, 0, 0, 0, 0});  // statusword 0x0218: fault
   rig.network->inject(tpdo);
   auto s = rig.bus->state();
   REQUIRE(s->faults.size() == 1);
@@ -257,7 +271,8 @@ TEST_CASE("socketcan: a bus error, the safety controller's frame and the stop co
   Rig rig("estop_frame: '010#01'");
   REQUIRE(rig.configured.ok());
   REQUIRE(rig.bus->enable().ok());
-  rig.network->inject(make_frame(CAN_ERR_FLAG | 0x40 /* CAN_ERR_BUSOFF */, {0, 0, 0, 0, 0, 0, 0, 0}));
+  rig.network->inject(
+      make_frame(CAN_ERR_FLAG | 0x40 /* CAN_ERR_BUSOFF */, {0, 0, 0, 0, 0, 0, 0, 0}));
   auto r = rig.bus->move({0.5, 0.0}, 0.0);
   REQUIRE_FALSE(r.ok());
   CHECK(contains(r.message(), "bus-off"));
@@ -299,7 +314,8 @@ TEST_CASE("socketcan: a drive that never answers, or lacks an object, fails star
   });
   CHECK(aborted);
 
-  Rig lacking("", {5, 6}, [](SimulatedNetwork& n) { n.drive(6)->remove(cia::kFollowingWindow, 0); });
+  Rig lacking("", {5, 6},
+              [](SimulatedNetwork& n) { n.drive(6)->remove(cia::kFollowingWindow, 0); });
   REQUIRE_FALSE(lacking.configured.ok());
   CHECK(contains(lacking.configured.message(), "6065:00"));
   CHECK(contains(lacking.configured.message(), "does not exist"));
@@ -309,13 +325,13 @@ TEST_CASE("socketcan: malformed and unexpected frames are ignored with a warning
   Rig rig;
   REQUIRE(rig.configured.ok());
   REQUIRE(rig.bus->enable().ok());
-  rig.network->inject(make_frame(kTpdo1 + 5, {0x37, 0x02, 0x00}));              // TPDO too short
-  rig.network->inject(make_frame(kHeartbeat + 6, {0x05, 0x00}));               // heartbeat too long
-  rig.network->inject(make_frame(kEmcy + 5, {0x10, 0x23}));                    // EMCY too short
-  rig.network->inject(make_frame(0x1F5, {1, 2, 3, 4, 5, 6}));                  // unknown node
-  rig.network->inject(make_frame(0x123, {}));                                  // unknown COB-ID
-  rig.network->inject(sdo_upload_response(5, 0x6041, 0, 0x0237, 2));          // unasked SDO answer
-  rig.network->inject(sdo_abort(6, 0x6081, 0, kAbortRange, false));            // unasked abort
+  rig.network->inject(make_frame(kTpdo1 + 5, {0x37, 0x02, 0x00}));    // TPDO too short
+  rig.network->inject(make_frame(kHeartbeat + 6, {0x05, 0x00}));      // heartbeat too long
+  rig.network->inject(make_frame(kEmcy + 5, {0x10, 0x23}));           // EMCY too short
+  rig.network->inject(make_frame(0x1F5, {1, 2, 3, 4, 5, 6}));         // unknown node
+  rig.network->inject(make_frame(0x123, {}));                         // unknown COB-ID
+  rig.network->inject(sdo_upload_response(5, 0x6041, 0, 0x0237, 2));  // unasked SDO answer
+  rig.network->inject(sdo_abort(6, 0x6081, 0, kAbortRange, false));   // unasked abort
   auto moved = rig.bus->move({0.3, -0.3}, 0.0);
   REQUIRE_MESSAGE(moved.ok(), (moved.ok() ? "" : moved.message()));
   CHECK(rig.bus->state()->faults.empty());
@@ -330,7 +346,8 @@ TEST_CASE("socketcan: malformed and unexpected frames are ignored with a warning
 
 TEST_CASE("socketcan: the candump log holds exactly the frames on the bus") {
   std::random_device rd;
-  const auto dir = std::filesystem::temp_directory_path() / ("sortcell-socketcan-" + std::to_string(rd()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("sortcell-socketcan-" + std::to_string(rd()));
   std::filesystem::create_directories(dir);
   const auto log_path = dir / "move.log";
   std::vector<canopen::Frame> sent;
@@ -357,12 +374,80 @@ TEST_CASE("socketcan: the candump log holds exactly the frames on the bus") {
     const auto f = decode_cob_id(parsed->frame.can_id).function;
     const bool from_host = f == Function::Nmt || f == Function::SdoRx || f == Function::Rpdo1 ||
                            parsed->frame.can_id == kHeartbeat + 127;
-    if (from_host) logged_tx.push_back(parsed->frame);
-    else ++rx;
+    if (from_host)
+      logged_tx.push_back(parsed->frame);
+    else
+      ++rx;
   }
   CHECK(lines > 50);
   CHECK(rx > 10);
   REQUIRE(logged_tx.size() == sent.size());
   for (std::size_t i = 0; i < sent.size(); ++i) CHECK(logged_tx[i] == sent[i]);
   std::filesystem::remove_all(dir);
+}
+
+// Issue "drives that outlive the host": the host dies, or the safety controller
+// sends its frame; every drive quick-stops on its own, and after either nothing
+// moves until reset().
+TEST_CASE("socketcan: drives that outlive the host stop within their consumer time, then hold") {
+  Rig rig("estop_frame: '010#01'");
+  REQUIRE(rig.configured.ok());
+  REQUIRE(rig.bus->enable().ok());
+  REQUIRE(rig.bus->move({0.3, -0.2}, 0.0).ok());
+  // Each drive watches the host with the consumer time the bus configured (0x1016, ms).
+  const double consumer =
+      (rig.drive(5).read(cia::kConsumerHeartbeat, 1).value_or(0) & 0xFFFF) / 1000.0;
+  REQUIRE(consumer > 0.0);
+  CHECK(rig.drive(6).read(cia::kConsumerHeartbeat, 1) ==
+        rig.drive(5).read(cia::kConsumerHeartbeat, 1));
+
+  // The host dies: it sends nothing from now on. Every drive trips within its consumer time.
+  const double died = rig.env.clock().now();
+  std::map<std::uint8_t, double> tripped;
+  while (rig.env.clock().now() < died + 3 * consumer && tripped.size() < 2) {
+    rig.network->run_for(0.001);
+    for (std::uint8_t node : {5, 6})
+      if (!tripped.count(node) && rig.drive(node).state() == cia::State::Fault)
+        tripped[node] = rig.env.clock().now();
+  }
+  REQUIRE(tripped.size() == 2);
+  for (const auto& [node, at] : tripped) {
+    CAPTURE(node);
+    CHECK(at - died <= consumer + 0.002);
+    CHECK(rig.drive(node).read(cia::kErrorCode, 0) == kEmcyHeartbeat);
+    CHECK_FALSE(rig.drive(node).moving());
+  }
+
+  // Nothing moves until reset: the host is back, but motion is refused and no set-point goes out.
+  const double held5 = rig.drive(5).position(), held6 = rig.drive(6).position();
+  const int points5 = rig.drive(5).set_points(), points6 = rig.drive(6).set_points();
+  auto refused = rig.bus->move({1.0, 1.0}, 0.0);
+  REQUIRE_FALSE(refused.ok());
+  CHECK(contains(refused.message(), "0x8130"));
+  CHECK_FALSE(rig.bus->enable().ok());
+  rig.host_silent_for(0.5);
+  CHECK(rig.drive(5).position() == held5);
+  CHECK(rig.drive(6).position() == held6);
+  CHECK(rig.drive(5).set_points() == points5);
+  CHECK(rig.drive(6).set_points() == points6);
+  REQUIRE(rig.bus->reset().ok());
+  CHECK(rig.bus->move({1.0, 1.0}, 0.0).ok());
+
+  // The safety controller's frame while the arm stands: every drive quick-stops at once.
+  rig.network->inject(make_frame(0x010, {0x01}));
+  auto state = rig.bus->state();
+  REQUIRE(state.ok());
+  REQUIRE_FALSE(state->faults.empty());
+  CHECK(contains(state->faults[0].reason, "emergency stop from the safety controller"));
+  rig.host_silent_for(0.005);  // the quick-stop controlwords reach the drives
+  CHECK(rig.drive(5).state() == cia::State::QuickStopActive);
+  CHECK(rig.drive(6).state() == cia::State::QuickStopActive);
+  const double at5 = rig.drive(5).position(), at6 = rig.drive(6).position();
+  CHECK_FALSE(rig.bus->move({0.0, 0.0}, 0.0).ok());
+  CHECK_FALSE(rig.bus->gripper(true).ok());
+  rig.host_silent_for(0.2);
+  CHECK(rig.drive(5).position() == at5);
+  CHECK(rig.drive(6).position() == at6);
+  REQUIRE(rig.bus->reset().ok());
+  CHECK(rig.bus->move({0.0, 0.0}, 0.0).ok());
 }

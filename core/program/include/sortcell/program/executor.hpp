@@ -9,6 +9,7 @@
 
 #include "sortcell/clock.hpp"
 #include "sortcell/joint_bus.hpp"
+#include "sortcell/program/safety.hpp"
 #include "sortcell/result.hpp"
 #include "sortcell/types.hpp"
 
@@ -27,6 +28,11 @@ class Executor {
     // PAUSE rows: waits for the operator; an error stops the program. Empty: go on at once.
     std::function<Status(const MatrixRow&)> on_pause;
     double timer_slice = 0.05;  // s: how often a TIMER looks at the stop flag
+    // Safe motion: with the arm and the cell, check_motion() refuses a matrix
+    // that breaks `limits` before its first row runs.
+    const Kinematics* arm = nullptr;
+    const CellGeometry* cell = nullptr;
+    MotionLimits limits;
   };
 
   Executor() = default;
@@ -35,7 +41,8 @@ class Executor {
   // Runs the rows in order. Stops (and quick-stops the bus) when `stop` is set,
   // at the first bus error or fault, or before a row with an undefined check
   // code; the error names the row and its program line. `on_row` follows each
-  // row that ran.
+  // row that ran. The rows of one motion blend (no stop between them) on a bus
+  // that offers bus::BlendedMotion.
   Status run(const ExecutionMatrix& matrix, JointBus& bus, Clock& clock,
              const std::atomic<bool>* stop = nullptr,
              std::function<void(const MatrixRow&)> on_row = {});
