@@ -37,3 +37,16 @@ target_compile_definitions(test_session PRIVATE SORTCELL_SOURCE_DIR="${PROJECT_S
 sortcell_target_defaults(test_session)
 add_test(NAME session COMMAND test_session)
 set_tests_properties(session PROPERTIES LABELS "session")
+
+# Killed (kill -9 through the fault points) and restarted; a stop while moving.
+add_executable(test_restart session/test_restart.cpp)
+target_link_libraries(test_restart PRIVATE sortcell_kernel doctest::doctest nlohmann_json::nlohmann_json)
+target_compile_definitions(test_restart PRIVATE
+  SORTCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SORTCELL_CLI="$<TARGET_FILE:sortcell>")
+add_dependencies(test_restart sortcell)
+sortcell_target_defaults(test_restart)
+add_test(NAME session.restart COMMAND test_restart)
+set_tests_properties(session.restart PROPERTIES LABELS "session")
+
+# Every fuzz finding, replayed (tests/fuzz/regressions).
+add_subdirectory(fuzz/regressions)

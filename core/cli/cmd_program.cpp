@@ -189,7 +189,6 @@ int emit(const ProgramOptions& o) {
       std::filesystem::temp_directory_path() / ("sortcell-emit-" + std::to_string(::getpid()));
   kernel::CellOptions cell_options;
   cell_options.state_dir = state;
-  cell_options.fresh = true;
   struct Cleanup {
     std::filesystem::path dir;
     ~Cleanup() {

@@ -6,7 +6,6 @@
 #include "commands.hpp"
 #include "sortcell/kernel/session.hpp"
 #include "sortcell/scene/atomic_file.hpp"
-#include "sortcell/scene/world.hpp"
 
 namespace sortcell::cli {
 namespace {
@@ -23,27 +22,10 @@ struct RunOptions {
 };
 
 int run(const RunOptions& o) {
-  auto config = kernel::load_cell_config(o.config);
-  if (!config) return user_error(config.error());
-  kernel::CellOptions options;
-  if (!o.state.empty()) options.state_dir = o.state;
-  if (!o.script.empty()) {
-    YAML::Node speech;
-    speech["script"] = std::filesystem::absolute(o.script).string();
-    options.param_overrides["speech"] = speech;
-  }
-  auto cell = kernel::Cell::open(*config, options);
+  kernel::SessionSetup setup{o.config, std::nullopt, o.script, o.world, o.fresh};
+  if (!o.state.empty()) setup.state_dir = o.state;
+  auto cell = kernel::open_session_cell(setup);
   if (!cell) return user_error(cell.error());
-  const std::filesystem::path world = !o.world.empty() ? std::filesystem::path(o.world) : config->world;
-  if (!world.empty() && (*cell)->world()) {
-    auto* sim = dynamic_cast<scene::SimWorld*>((*cell)->world());
-    const bool reset = !o.world.empty() || o.fresh || (sim && sim->empty());
-    if (reset) {
-      if (auto s = kernel::Session::reset_world(**cell, world); !s) return user_error(s.error());
-    } else if (sim) {
-      if (auto s = sim->restore_held(); !s) return user_error(s.error());  // after a crash mid-move
-    }
-  }
   g_stop = &(*cell)->stop_flag();
   std::signal(SIGINT, on_interrupt);
 
@@ -67,12 +49,14 @@ int run(const RunOptions& o) {
 }  // namespace
 
 void add_run_command(CLI::App& root) {
-  auto* cmd = root.add_subcommand("run", "Run the sorting session: listen, match, guide, program, execute");
+  auto* cmd =
+      root.add_subcommand("run", "Run the sorting session: listen, match, guide, program, execute");
   auto o = std::make_shared<RunOptions>();
   cmd->add_option("--config", o->config, "Cell config")->check(CLI::ExistingFile);
   cmd->add_option("--script", o->script, "User turns, one a line (typed text, or 'wav: PATH')")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--world", o->world, "World spec: resets the simulated table to it")->check(CLI::ExistingFile);
+  cmd->add_option("--world", o->world, "World spec: resets the simulated table to it")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--report", o->report, "Write the session report (JSON) here");
   cmd->add_option("--lang", o->lang, "auto, en or zh")->check(CLI::IsMember({"auto", "en", "zh"}));
   cmd->add_flag("--fresh", o->fresh, "Start from an empty rule base and the world spec");

@@ -32,16 +32,11 @@ struct StateDir {
 
 SessionReport run_scene(const std::filesystem::path& state, const std::string& world,
                         const std::string& script, const std::string& language = "auto") {
-  auto config = load_cell_config(kSource / "configs/fruit_cell.yaml");
-  REQUIRE_MESSAGE(config.ok(), (config.ok() ? "" : config.message()));
-  CellOptions options;
-  options.state_dir = state;
-  YAML::Node speech;
-  speech["script"] = (kSource / script).string();
-  options.param_overrides["speech"] = speech;
-  auto cell = Cell::open(*config, options);
-  REQUIRE(cell.ok());
-  REQUIRE(Session::reset_world(**cell, kSource / world).ok());
+  auto cell = open_session_cell({.config = kSource / "configs/fruit_cell.yaml",
+                                 .state_dir = state,
+                                 .script = kSource / script,
+                                 .world = kSource / world});
+  REQUIRE_MESSAGE(cell.ok(), (cell.ok() ? "" : cell.message()));
   SessionOptions session_options;
   session_options.language = language;
   Session session(**cell, session_options);
@@ -60,17 +55,21 @@ std::vector<std::string> robot_lines(const SessionReport& r) {
 // "apple/red" -> where each ended up, counted.
 std::map<std::string, std::map<std::string, int>> placement(const SessionReport& r) {
   std::map<std::string, std::map<std::string, int>> out;
-  for (const auto& o : r.objects) ++out[o.name + (o.colour.empty() ? "" : "/" + o.colour)][o.final_place];
+  for (const auto& o : r.objects)
+    ++out[o.name + (o.colour.empty() ? "" : "/" + o.colour)][o.final_place];
   return out;
 }
 
-bool starts_with(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
+bool starts_with(const std::string& s, const std::string& prefix) {
+  return s.rfind(prefix, 0) == 0;
+}
 
 }  // namespace
 
 TEST_CASE("the paper's dialogue sorts three red apples left and two green apples right") {
   StateDir state;
-  auto report = run_scene(state.path, "configs/worlds/paper.yaml", "examples/fruit_sorting/paper_dialogue.txt");
+  auto report = run_scene(state.path, "configs/worlds/paper.yaml",
+                          "examples/fruit_sorting/paper_dialogue.txt");
   const auto lines = robot_lines(report);
   INFO(report.to_json());
   REQUIRE(lines.size() == 6);
@@ -93,7 +92,8 @@ TEST_CASE("the paper's dialogue sorts three red apples left and two green apples
 
 TEST_CASE("the paper's dialogue in Chinese") {
   StateDir state;
-  auto report = run_scene(state.path, "configs/worlds/paper.yaml", "examples/fruit_sorting/paper_dialogue_zh.txt");
+  auto report = run_scene(state.path, "configs/worlds/paper.yaml",
+                          "examples/fruit_sorting/paper_dialogue_zh.txt");
   INFO(report.to_json());
   const auto where = placement(report);
   CHECK(where.at("apple/red").at("left") == 3);
@@ -105,12 +105,14 @@ TEST_CASE("the paper's dialogue in Chinese") {
 
 TEST_CASE("the three demonstration scenes, one rule base") {
   StateDir state;
-  auto s1 = run_scene(state.path, "examples/fruit_sorting/scene1_world.yaml", "examples/fruit_sorting/scene1_script.txt");
+  auto s1 = run_scene(state.path, "examples/fruit_sorting/scene1_world.yaml",
+                      "examples/fruit_sorting/scene1_script.txt");
   INFO(s1.to_json());
   CHECK(placement(s1).at("apple/red").at("left") == 3);
   CHECK(placement(s1).at("apple/green").at("right") == 2);
 
-  auto s2 = run_scene(state.path, "examples/fruit_sorting/scene2_world.yaml", "examples/fruit_sorting/scene2_script.txt");
+  auto s2 = run_scene(state.path, "examples/fruit_sorting/scene2_world.yaml",
+                      "examples/fruit_sorting/scene2_script.txt");
   INFO(s2.to_json());
   const auto l2 = robot_lines(s2);
   // Apples first, by the old rules, without asking; then one question about the bananas.
@@ -122,7 +124,8 @@ TEST_CASE("the three demonstration scenes, one rule base") {
   CHECK(placement(s2).at("banana/yellow").at("right") == 2);
   CHECK(placement(s2).at("apple/red").at("left") == 2);
 
-  auto s3 = run_scene(state.path, "examples/fruit_sorting/scene3_world.yaml", "examples/fruit_sorting/scene3_script.txt");
+  auto s3 = run_scene(state.path, "examples/fruit_sorting/scene3_world.yaml",
+                      "examples/fruit_sorting/scene3_script.txt");
   INFO(s3.to_json());
   const auto l3 = robot_lines(s3);
   REQUIRE(l3.size() == 2);  // greeting, completed: nothing asked
@@ -132,9 +135,11 @@ TEST_CASE("the three demonstration scenes, one rule base") {
   CHECK(s3.rules_json.size() == 3);
 }
 
-TEST_CASE("an object not on the table gets guidance naming what is there, and the session goes on") {
+TEST_CASE(
+    "an object not on the table gets guidance naming what is there, and the session goes on") {
   StateDir state;
-  auto report = run_scene(state.path, "configs/worlds/paper.yaml", "examples/fruit_sorting/invalid_rules.txt");
+  auto report = run_scene(state.path, "configs/worlds/paper.yaml",
+                          "examples/fruit_sorting/invalid_rules.txt");
   INFO(report.to_json());
   const auto lines = robot_lines(report);
   REQUIRE(lines.size() >= 3);

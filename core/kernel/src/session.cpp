@@ -1,10 +1,11 @@
 #include "sortcell/kernel/session.hpp"
 
-#include <csignal>
-#include <map>
-
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+
+#include <csignal>
+#include <deque>
+#include <map>
+#include <nlohmann/json.hpp>
 
 #include "sortcell/joint_bus.hpp"
 #include "sortcell/kernel/containers.hpp"
@@ -22,15 +23,24 @@ namespace sortcell::kernel {
 
 const char* to_string(SessionState state) {
   switch (state) {
-    case SessionState::Greet: return "greet";
-    case SessionState::Perceive: return "perceive";
-    case SessionState::Listen: return "listen";
-    case SessionState::Understand: return "understand";
-    case SessionState::Match: return "match";
-    case SessionState::Guide: return "guide";
-    case SessionState::Program: return "program";
-    case SessionState::Execute: return "execute";
-    case SessionState::Done: return "done";
+    case SessionState::Greet:
+      return "greet";
+    case SessionState::Perceive:
+      return "perceive";
+    case SessionState::Listen:
+      return "listen";
+    case SessionState::Understand:
+      return "understand";
+    case SessionState::Match:
+      return "match";
+    case SessionState::Guide:
+      return "guide";
+    case SessionState::Program:
+      return "program";
+    case SessionState::Execute:
+      return "execute";
+    case SessionState::Done:
+      return "done";
   }
   return "?";
 }
@@ -38,18 +48,24 @@ const char* to_string(SessionState state) {
 std::string SessionReport::to_json() const {
   nlohmann::json j;
   j["transcript"] = nlohmann::json::array();
-  for (const auto& t : transcript) j["transcript"].push_back({{"speaker", t.speaker}, {"text", t.text}});
+  for (const auto& t : transcript)
+    j["transcript"].push_back({{"speaker", t.speaker}, {"text", t.text}});
   j["objects"] = nlohmann::json::array();
   for (const auto& o : objects) {
-    auto nullable = [](const std::string& s) { return s.empty() ? nlohmann::json() : nlohmann::json(s); };
-    j["objects"].push_back({{"name", o.name}, {"colour", nullable(o.colour)},
-                            {"size", nullable(o.size)}, {"final", o.final_place}});
+    auto nullable = [](const std::string& s) {
+      return s.empty() ? nlohmann::json() : nlohmann::json(s);
+    };
+    j["objects"].push_back({{"name", o.name},
+                            {"colour", nullable(o.colour)},
+                            {"size", nullable(o.size)},
+                            {"final", o.final_place}});
   }
   j["rules"] = nlohmann::json::array();
   for (const auto& r : rules_json) j["rules"].push_back(nlohmann::json::parse(r));
   j["picks"] = picks;
   j["faults"] = nlohmann::json::array();
-  for (const auto& f : faults) j["faults"].push_back({{"joint", f.joint}, {"reason", f.reason}, {"time", f.time}});
+  for (const auto& f : faults)
+    j["faults"].push_back({{"joint", f.joint}, {"reason", f.reason}, {"time", f.time}});
   j["completed"] = completed;
   return j.dump(2);
 }
@@ -63,7 +79,8 @@ const std::map<std::string, std::map<std::string, std::string>> kWords = {
       {"okay", "Okay."},
       {"completed", "Sorting is completed."},
       {"stopping", "Okay, I stop."},
-      {"not_understood", "Sorry, I did not understand that. Please tell me what to sort and where to put it."},
+      {"not_understood",
+       "Sorry, I did not understand that. Please tell me what to sort and where to put it."},
       {"left_over", "I stop here. {scene}"},
       {"nothing_left", "There is nothing left on the table."},
       {"fault", "The arm stopped: {reason}"},
@@ -88,7 +105,8 @@ const std::map<std::string, std::map<std::string, std::string>> kWords = {
 
 std::string fill(std::string text, const std::string& key, const std::string& value) {
   const std::string token = "{" + key + "}";
-  for (auto pos = text.find(token); pos != std::string::npos; pos = text.find(token, pos + value.size()))
+  for (auto pos = text.find(token); pos != std::string::npos;
+       pos = text.find(token, pos + value.size()))
     text.replace(pos, token.size(), value);
   return text;
 }
@@ -123,8 +141,11 @@ struct Session::Impl {
   std::shared_ptr<LanguageBackend> backend;
   std::shared_ptr<JointBus> bus;
   program::IntentionOptions intention_options;
+  program::Executor::Options execution;  // safe motion: the arm, the cell and cell.limits
   int round = 0;
-  int failed_rounds = 0;  // rounds in a row in which no pick succeeded
+  int failed_rounds = 0;                     // rounds in a row in which no pick succeeded
+  std::deque<Utterance> heard_while_moving;  // turns for the next prompt
+  bool stop_heard = false;
 
   Impl(Cell& c, SessionOptions o) : cell(c), options(std::move(o)) {
     language = options.language == "auto" ? cell.config().language : options.language;
@@ -164,11 +185,16 @@ struct Session::Impl {
     if (auto s = take(recogniser, "recogniser"); !s) return s;
     if (auto s = take(backend, "language"); !s) return s;
     if (auto s = take(bus, "joint_bus"); !s) return s;
-    if (!cell.kinematics()) return make_error("the cell has no arm (cell.arm in " + cell.config().file.string() + ")");
-    auto opts = program::read_intention_options(section(cell.config().root, {"session", "intention"}),
-                                                cell.config().file.string());
+    if (!cell.kinematics())
+      return make_error("the cell has no arm (cell.arm in " + cell.config().file.string() + ")");
+    auto opts = program::read_intention_options(
+        section(cell.config().root, {"session", "intention"}), cell.config().file.string());
     if (!opts) return opts.error();
     intention_options = *opts;
+    auto limits = program::read_cell_limits(cell.config().root, cell.config().file.string());
+    if (!limits) return limits.error();
+    execution.arm = cell.kinematics(), execution.cell = &cell.geometry(),
+    execution.limits = *limits;
     return bus->enable();
   }
 
@@ -180,7 +206,8 @@ struct Session::Impl {
     SemanticMap map;
     map.stamp = frame->stamp;
     map.objects = found->objects;
-    for (std::size_t i = 0; i < map.objects.size(); ++i) map.objects[i].id = static_cast<int>(i) + 1;
+    for (std::size_t i = 0; i < map.objects.size(); ++i)
+      map.objects[i].id = static_cast<int>(i) + 1;
     auto containers = cell_containers(cell);
     if (!containers) return containers.error();
     add_containers(map, *containers);
@@ -212,7 +239,8 @@ struct Session::Impl {
     std::vector<Coverage> runnable;
     for (const auto& c : coverage) {
       if (c.object_ids.empty()) continue;
-      auto alone = program::interpret({c}, map, cell.geometry(), *cell.kinematics(), intention_options);
+      auto alone =
+          program::interpret({c}, map, cell.geometry(), *cell.kinematics(), intention_options);
       if (alone) {
         runnable.push_back(c);
         continue;
@@ -221,11 +249,13 @@ struct Session::Impl {
       if (auto s = matcher->forget(c.rule.id); !s) spdlog::warn("{}", s.message());
     }
     if (runnable.empty()) return false;
-    auto intention = program::interpret(runnable, map, cell.geometry(), *cell.kinematics(), intention_options);
+    auto intention =
+        program::interpret(runnable, map, cell.geometry(), *cell.kinematics(), intention_options);
     if (!intention) return internal(intention.message());
     auto source_text = backend->emit(*intention);
     if (!source_text) return internal(source_text.message());
-    const std::string file = (cell.state_dir() / ("round-" + std::to_string(round) + ".rl")).string();
+    const std::string file =
+        (cell.state_dir() / ("round-" + std::to_string(round) + ".rl")).string();
     auto matrix = backend->compile(*source_text, file);
     if (!matrix) return internal(matrix.message());
     if (cell.faults().fire("session.before_execute")) std::raise(SIGKILL);
@@ -233,27 +263,35 @@ struct Session::Impl {
     int picks_before = report.picks;
     std::vector<std::string> missed;
     std::size_t task = 0;
-    program::Executor executor;
-    auto status = executor.run(*matrix, *bus, cell.clock(), &cell.stop_flag(), [&](const MatrixRow& row) {
-      if (row.check_code != kCheckHand) return;
-      if (row.value > 0.5) {  // closed at an object: it must be held now
-        auto state = bus->state();
-        const bool held = state && state->holding;
-        if (held) {
-          ++report.picks;
-        } else if (task < intention->tasks.size()) {
-          missed.push_back(intention->tasks[task].label);
-        }
-        if (cell.faults().fire("session.after_grasp")) std::raise(SIGKILL);
-      } else if (report.picks > picks_before || !missed.empty()) {
-        ++task;  // opened over the destination: this object's pick-and-place is done
-        if (cell.faults().fire("session.after_release")) std::raise(SIGKILL);
-      }
-    });
+    program::Executor executor(execution);
+    auto status =
+        executor.run(*matrix, *bus, cell.clock(), &cell.stop_flag(), [&](const MatrixRow& row) {
+          listen_while_moving();
+          if (row.check_code != kCheckHand) return;
+          if (row.value > 0.5) {  // closed at an object: it must be held now
+            auto state = bus->state();
+            const bool held = state && state->holding;
+            if (held) {
+              ++report.picks;
+            } else if (task < intention->tasks.size()) {
+              missed.push_back(intention->tasks[task].label);
+            }
+            if (cell.faults().fire("session.after_grasp")) std::raise(SIGKILL);
+          } else if (report.picks > picks_before || !missed.empty()) {
+            ++task;  // opened over the destination: this object's pick-and-place is done
+            if (cell.faults().fire("session.after_release")) std::raise(SIGKILL);
+          }
+        });
+    if (!status && cell.stop_flag().load()) {  // asked to stop (said, typed or SIGINT), not a fault
+      stop_heard = true;
+      say(words("stopping"));
+      return false;
+    }
     if (!status) {
       if (auto state = bus->state(); state)
         for (const auto& f : state->faults) report.faults.push_back(f);
-      if (report.faults.empty()) report.faults.push_back({"", status.message(), cell.clock().now()});
+      if (report.faults.empty())
+        report.faults.push_back({"", status.message(), cell.clock().now()});
       say(fill(words("fault"), "reason", status.message()));
       return false;
     }
@@ -263,6 +301,28 @@ struct Session::Impl {
       return false;
     }
     return true;
+  }
+
+  // Between rows of a motion: a stop is acted on at once, anything else said
+  // is kept as the answer to the next prompt.
+  void listen_while_moving() {
+    auto heard = speech->poll();
+    if (!heard || heard->status != Utterance::Status::Heard) return;
+    const auto viewpoint = understanding::viewpoint_from_string(cell.geometry().viewpoint);
+    if (understanding->understand(heard->text, options.language, viewpoint).intent !=
+        Intent::Stop) {
+      heard_while_moving.push_back(*heard);
+      return;
+    }
+    report.transcript.push_back({"user", heard->text});
+    cell.stop_flag().store(true);
+  }
+
+  Result<Utterance> next_turn() {
+    if (heard_while_moving.empty()) return speech->listen();
+    Utterance u = heard_while_moving.front();
+    heard_while_moving.pop_front();
+    return u;
   }
 
   bool internal(const std::string& message) {
@@ -296,14 +356,14 @@ struct Session::Impl {
       if (covers) {
         executed_last = execute(all->coverage, *map);
         if (executed_last) continue;
-        if (!report.faults.empty()) break;
+        if (stop_heard || !report.faults.empty()) break;
       }
       if (all->state == MatchResult::State::Uncovered && executed_last) {
         say(all->guidance);  // "Here are still two green apples, in which basket ...?"
       }
       executed_last = false;
 
-      auto heard = speech->listen();
+      auto heard = next_turn();
       if (!heard) return heard.error();
       if (heard->status == Utterance::Status::Closed) {
         auto scene = matcher->describe(*map, language);
@@ -341,18 +401,22 @@ struct Session::Impl {
           return true;
         }
         std::string text;
-        for (const auto& r : *rules) text += (text.empty() ? "" : " ") + std::to_string(r.id) + ": " + r.text;
+        for (const auto& r : *rules)
+          text += (text.empty() ? "" : " ") + std::to_string(r.id) + ": " + r.text;
         say(text);
         return true;
       }
       case Intent::ForgetRules:
-        if (auto s = matcher->forget(command.rule_index); !s) say(s.message());
-        else say(words("forgot"));
+        if (auto s = matcher->forget(command.rule_index); !s)
+          say(s.message());
+        else
+          say(words("forgot"));
         return true;
       case Intent::Unknown:
         say(words("not_understood"));
         return true;
-      case Intent::Sort: break;
+      case Intent::Sort:
+        break;
     }
     auto result = matcher->submit(command, map);
     if (!result) {
@@ -373,17 +437,9 @@ struct Session::Impl {
       for (const auto& o : world->objects())
         report.objects.push_back({o.name, o.colour, o.size_class, place_word(o)});
     }
-    if (auto rules = matcher ? matcher->rules() : Result<std::vector<Rule>>(make_error("")); rules) {
-      for (const auto& r : *rules) {
-        Command c;
-        c.intent = Intent::Sort;
-        c.object = r.object;
-        c.destination = r.destination;
-        c.complete = r.object.name.has_value() && r.destination.location.has_value();
-        c.language = r.language;
-        c.text = r.text;
-        report.rules_json.push_back(understanding::command_to_json(c));
-      }
+    if (auto rules = matcher ? matcher->rules() : Result<std::vector<Rule>>(make_error(""));
+        rules) {
+      for (const auto& r : *rules) report.rules_json.push_back(understanding::rule_to_json(r));
     }
     return report;
   }
@@ -405,6 +461,27 @@ Status Session::reset_world(Cell& cell, const std::filesystem::path& spec_path) 
   auto destinations = scene::place_destinations(*spec, cell.geometry());
   if (!destinations) return destinations.error();
   return world->reset(std::move(*objects), std::move(*destinations));
+}
+
+Result<std::unique_ptr<Cell>> open_session_cell(const SessionSetup& setup) {
+  auto config = load_cell_config(setup.config);
+  if (!config) return config.error();
+  CellOptions options;
+  options.state_dir = setup.state_dir;
+  if (!setup.script.empty()) {
+    YAML::Node speech;
+    speech["script"] = std::filesystem::absolute(setup.script).string();
+    options.param_overrides["speech"] = speech;
+  }
+  const std::filesystem::path world = setup.world.empty() ? config->world : setup.world;
+  auto cell = Cell::open(std::move(*config), options);
+  if (!cell) return cell.error();
+  if (auto* sim = dynamic_cast<scene::SimWorld*>((*cell)->world()); sim && !world.empty()) {
+    const bool reset = !setup.world.empty() || setup.fresh || sim->empty();
+    if (auto s = reset ? Session::reset_world(**cell, world) : sim->restore_held(); !s)
+      return s.error();
+  }
+  return cell;
 }
 
 }  // namespace sortcell::kernel

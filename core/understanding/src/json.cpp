@@ -53,6 +53,17 @@ std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_hand
 
 std::string command_to_json(const Command& command) { return dump(command_object(command)); }
 
+std::string rule_to_json(const Rule& rule) {
+  Command c;
+  c.intent = Intent::Sort;
+  c.object = rule.object;
+  c.destination = rule.destination;
+  c.complete = rule.object.name.has_value() && rule.destination.location.has_value();
+  c.language = rule.language;
+  c.text = rule.text;
+  return command_to_json(c);
+}
+
 std::string analysis_to_json(const Analysis& analysis, bool with_tree) {
   json j = command_object(analysis.command);
   j["dropped"] = analysis.dropped;

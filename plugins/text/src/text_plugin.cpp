@@ -1,8 +1,14 @@
 // SpeechIO `text`: user turns typed on stdin (with a prompt) or read from a
 // script file; the robot's words go to stdout. For transcripts and tests.
+#include <poll.h>
+#include <unistd.h>
+
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <string_view>
+#include <utility>
 
 #include "sortcell/speech_io.hpp"
 
@@ -31,12 +37,14 @@ class TextSpeech final : public SpeechIO {
   static ParamSpecs parameters() {
     return {
         param_path("script", std::string(),
-                   "user turns, one a line ('#' comments and blank lines skipped); stdin when "
-                   "not given"),
+                   "user turns, one a line ('#' comments and blank lines skipped; a line "
+                   "starting 'while moving:' is said while the arm moves); stdin when not given"),
         param_bool("echo", false,
                    "write each turn to stdout as 'user: ...' and robot words as 'robot: ...'"),
-        param_string("prompt", "> ", "prompt shown before reading a line from an interactive stdin"),
-        param_path("output", std::string(), "write the robot's words to this file instead of stdout"),
+        param_string("prompt", "> ",
+                     "prompt shown before reading a line from an interactive stdin"),
+        param_path("output", std::string(),
+                   "write the robot's words to this file instead of stdout"),
     };
   }
 
@@ -59,25 +67,29 @@ class TextSpeech final : public SpeechIO {
   }
 
   Result<Utterance> do_listen() override {
-    std::istream& in = script_ ? *script_ : std::cin;
-    std::string line;
-    while (true) {
-      if (!script_ && !prompt_.empty()) out() << prompt_ << std::flush;
-      if (!std::getline(in, line)) break;
-      line = trim(line);
-      if (line.empty() || (script_ && line[0] == '#')) continue;
-      if (echo_) out() << "user: " << line << '\n' << std::flush;
-      Utterance u;
-      u.status = Utterance::Status::Heard;
-      u.text = line;
-      u.confidence = 1.0;
-      u.language = looks_chinese(line) ? "zh" : "en";
-      return u;
+    if (!script_ && !prompt_.empty()) out() << prompt_ << std::flush;
+    auto line = next_line();
+    if (!line) {
+      if (!script_ && !prompt_.empty()) out() << '\n' << std::flush;
+      Utterance closed;
+      closed.status = Utterance::Status::Closed;
+      return closed;
     }
-    if (!script_ && !prompt_.empty()) out() << '\n' << std::flush;
-    Utterance closed;
-    closed.status = Utterance::Status::Closed;
-    return closed;
+    if (line->rfind(kWhileMoving, 0) == 0) line = trim(line->substr(kWhileMoving.size()));
+    return heard(*line);
+  }
+
+  // A script's next line is said during motion when it starts with
+  // "while moving:"; typed input counts when a line is waiting on stdin.
+  Result<Utterance> do_poll() override {
+    if (script_) {
+      if (!lookahead_) lookahead_ = next_line();
+      if (!lookahead_ || lookahead_->rfind(kWhileMoving, 0) != 0) return Utterance{};
+      return do_listen();
+    }
+    pollfd in{STDIN_FILENO, POLLIN, 0};
+    if (std::cin.rdbuf()->in_avail() > 0 || ::poll(&in, 1, 0) > 0) return do_listen();
+    return Utterance{};
   }
 
   Status do_say(const std::string& text, const std::string&) override {
@@ -87,12 +99,36 @@ class TextSpeech final : public SpeechIO {
   }
 
  private:
+  static constexpr std::string_view kWhileMoving = "while moving:";
+
   std::ostream& out() { return output_ ? *output_ : std::cout; }
+
+  // The next turn: a non-empty line (in a script, not a # comment).
+  std::optional<std::string> next_line() {
+    if (lookahead_) return std::exchange(lookahead_, std::nullopt);
+    std::istream& in = script_ ? *script_ : std::cin;
+    for (std::string line; std::getline(in, line);) {
+      line = trim(line);
+      if (!line.empty() && !(script_ && line[0] == '#')) return line;
+    }
+    return std::nullopt;
+  }
+
+  Utterance heard(const std::string& line) {
+    if (echo_) out() << "user: " << line << '\n' << std::flush;
+    Utterance u;
+    u.status = Utterance::Status::Heard;
+    u.text = line;
+    u.confidence = 1.0;
+    u.language = looks_chinese(line) ? "zh" : "en";
+    return u;
+  }
 
   bool echo_ = false;
   std::string prompt_;
   std::string script_name_;
   std::unique_ptr<std::istream> script_;
+  std::optional<std::string> lookahead_;
   std::unique_ptr<std::ostream> output_;
 };
 

@@ -70,6 +70,30 @@ TEST_CASE("text: a script gives its turns in order, skips comments, then closes;
         "user: put the pears in the right box\nrobot: Which basket?\nuser: 把苹果放到左边\n");
 }
 
+TEST_CASE("text: a script line 'while moving:' is heard by poll, other lines wait for listen") {
+  using namespace sortcell::conformance;
+  auto lib = open_library(SORTCELL_TEST_PLUGIN);
+  TestEnvironment env;
+  write(env.root() / "turns.txt", "put the pears in the right box\nwhile moving: stop\nwhile moving: status\n");
+  auto speech = configured<SpeechIO>(*lib, env, "{script: turns.txt}", env.root());
+  auto early = speech->poll();
+  REQUIRE(early.ok());
+  CHECK(early->status == Utterance::Status::Silence);  // an ordinary turn waits for its prompt
+  auto first = speech->listen();
+  REQUIRE(first.ok());
+  CHECK(first->text == "put the pears in the right box");
+  auto moving = speech->poll();
+  REQUIRE(moving.ok());
+  CHECK(moving->status == Utterance::Status::Heard);
+  CHECK(moving->text == "stop");
+  auto at_prompt = speech->listen();  // said at a prompt instead: the same words
+  REQUIRE(at_prompt.ok());
+  CHECK(at_prompt->text == "status");
+  auto end = speech->poll();
+  REQUIRE(end.ok());
+  CHECK(end->status == Utterance::Status::Silence);
+}
+
 TEST_CASE("text: a missing script is refused at configure with its name") {
   using namespace sortcell::conformance;
   auto lib = open_library(SORTCELL_TEST_PLUGIN);

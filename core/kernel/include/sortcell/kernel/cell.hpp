@@ -3,6 +3,8 @@
 // include this.
 #pragma once
 
+#include <yaml-cpp/yaml.h>
+
 #include <atomic>
 #include <filesystem>
 #include <map>
@@ -10,8 +12,6 @@
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "sortcell/plugin.hpp"
 #include "sortcell/plugin_library.hpp"
@@ -28,23 +28,23 @@ struct Role {
 const std::vector<Role>& roles();
 
 struct PluginChoice {
-  std::string role;                // scene_source, recogniser, speech, rule_matcher, language, joint_bus
-  std::string plugin;              // plugin name
-  std::filesystem::path library;   // explicit library path, empty = search
-  YAML::Node params;               // validated when the plugin is loaded
+  std::string role;    // scene_source, recogniser, speech, rule_matcher, language, joint_bus
+  std::string plugin;  // plugin name
+  std::filesystem::path library;  // explicit library path, empty = search
+  YAML::Node params;              // validated when the plugin is loaded
   int line = 0, column = 0;
 };
 
 struct CellConfig {
-  std::filesystem::path file;            // absolute path of the YAML
+  std::filesystem::path file;  // absolute path of the YAML
   CellGeometry geometry;
   std::map<std::string, PluginChoice> plugins;  // by role
-  std::filesystem::path world;           // default world spec (simulated cells)
-  std::filesystem::path state_dir;       // persistent state
-  std::filesystem::path cache_dir;       // caches
+  std::filesystem::path world;                  // default world spec (simulated cells)
+  std::filesystem::path state_dir;              // persistent state
+  std::filesystem::path cache_dir;              // caches
   bool allow_untrusted_plugins = false;
   std::string language = "en";
-  YAML::Node root;                       // the whole document, for kernel sections
+  YAML::Node root;  // the whole document, for kernel sections
 };
 
 // Reads and checks a cell config. Every problem of the file is reported at
@@ -56,10 +56,8 @@ Result<CellConfig> load_cell_config(const std::filesystem::path& file, bool chec
 std::filesystem::path default_config_path(const std::string& name = "fruit_cell.yaml");
 
 struct CellOptions {
-  bool simulated_clock = true;                 // tests, evaluations and the simulator
-  std::optional<std::filesystem::path> state_dir;  // overrides the config's
-  bool fresh = false;                          // empty rule base, world from its spec
-  std::optional<std::filesystem::path> world_spec;  // resets the world to this spec
+  bool simulated_clock = true;                        // tests, evaluations and the simulator
+  std::optional<std::filesystem::path> state_dir;     // overrides the config's
   std::map<std::string, YAML::Node> param_overrides;  // role -> extra params (e.g. a script)
 };
 
@@ -82,8 +80,8 @@ class Cell {
   const CellConfig& config() const { return config_; }
   const CellGeometry& geometry() const { return config_.geometry; }
   Clock& clock() { return *clock_; }
-  World* world();               // null unless the cell is simulated
-  Kinematics* kinematics();     // null unless the cell has an arm
+  World* world();            // null unless the cell is simulated
+  Kinematics* kinematics();  // null unless the cell has an arm
   FaultInjector& faults();
   std::atomic<bool>& stop_flag() { return stop_; }
   const std::filesystem::path& state_dir() const { return state_dir_; }

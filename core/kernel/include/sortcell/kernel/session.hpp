@@ -41,8 +41,33 @@ struct SessionReport {
 };
 
 // The session's states, in the order of one round (docs/session.md draws them).
-enum class SessionState { Greet, Perceive, Listen, Understand, Match, Guide, Program, Execute, Done };
+enum class SessionState {
+  Greet,
+  Perceive,
+  Listen,
+  Understand,
+  Match,
+  Guide,
+  Program,
+  Execute,
+  Done
+};
 const char* to_string(SessionState state);
+
+// What `sortcell run` asks for before a session starts.
+struct SessionSetup {
+  std::filesystem::path config;
+  std::optional<std::filesystem::path> state_dir;  // default: the config's
+  std::filesystem::path script;  // user turns for the speech plugin; empty: the config's input
+  std::filesystem::path world;   // resets the simulated world to this spec; empty: the config's
+  bool fresh = false;  // reset the world to its spec (and, in SessionOptions, forget rules)
+};
+
+// Opens the cell of a session and brings its simulated world to the start:
+// reset to the spec when one is given, on a fresh start, or when nothing was
+// saved; otherwise the saved world stands, with an object held at a crash put
+// back where it was picked (the world, like a real table, is the truth).
+Result<std::unique_ptr<Cell>> open_session_cell(const SessionSetup& setup);
 
 class Session {
  public:

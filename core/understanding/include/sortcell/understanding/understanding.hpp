@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "sortcell/result.hpp"
+#include "sortcell/rule_matcher.hpp"
 #include "sortcell/types.hpp"
 #include "sortcell/understanding/lexicon.hpp"
 
@@ -101,6 +102,8 @@ int edit_distance(std::string_view a, std::string_view b);
 // The `sortcell parse` JSON object of DESIGN.md, plus language, dropped,
 // unknown and corrected words (and the tree when given).
 std::string command_to_json(const Command& command);
+// A stored rule in the same JSON, as the command that would have made it.
+std::string rule_to_json(const Rule& rule);
 std::string analysis_to_json(const Analysis& analysis, bool with_tree);
 
 }  // namespace sortcell::understanding

@@ -48,6 +48,13 @@ TEST_CASE_TEMPLATE_DEFINE("speech io contract", Traits, sortcell_speech_io_contr
     CHECK(again->status == Utterance::Status::Closed);
   }
 
+  SUBCASE("poll answers (Silence when nothing was said), and listen goes on after it") {
+    auto polled = speech->poll();
+    REQUIRE_MESSAGE(polled.ok(), (polled.ok() ? "" : polled.message()));
+    if (polled->status == Utterance::Status::Heard) CHECK_FALSE(polled->text.empty());
+    CHECK(speech->listen().ok());
+  }
+
   SUBCASE("say returns, in English and in Chinese") {
     CHECK(speech->say("There are two red apples on the table.", "en").ok());
     CHECK(speech->say("桌子上有两个红苹果。", "zh").ok());
