@@ -1,6 +1,7 @@
 #include "parser.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <utility>
 
@@ -422,7 +423,9 @@ class Parser {
           mismatch(t, "TIMER needs a duration in seconds (a number, an I or a B variable)");
         }
         if (s < 0 || s > limits_.max_timer) {
-          fail(t, "TIMER " + std::to_string(s) + " s is out of range (0 to " +
+          char shown[32];
+          std::snprintf(shown, sizeof shown, "%g", s);  // 1e+300, not 300 digits
+          fail(t, "TIMER " + std::string(shown) + " s is out of range (0 to " +
                       std::to_string(static_cast<int>(limits_.max_timer)) + " s)");
         }
         expect_end(command);

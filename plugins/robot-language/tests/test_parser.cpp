@@ -156,6 +156,20 @@ TEST_CASE("bad input: empty, binary, nonsense, huge lines") {
   expect_error(wrap("MOVEL " + std::string(100, 'X')), 3, 7, "too long");
 }
 
+TEST_CASE("huge numbers and NaN are refused with their position, never run") {
+  // Numbers are signed decimals: no exponents, no NaN or infinity.
+  expect_error(wrap("TIMER 1e300"), 3, 7, "bad number '1e300'");
+  expect_error(wrap("TIMER -nan"), 3, 7, "bad number '-nan'");
+  expect_error(wrap("TIMER 99999999999999999999"), 3, 7, "is out of range (at most 1e9 in size)");
+  expect_error(wrap("TIMER 999999999"), 3, 7, "TIMER 1e+09 s is out of range (0 to ");
+  expect_error(wrap("MOVEL X 0.3 Y 0 Z 99999999999999999999999999"), 3, 19, "out of range");
+  expect_error(wrap("MOVEL X 0.3 Y 0 Z 1" + std::string(400, '0')), 3, 19, "too long");
+  const auto overflow = errors_of("CREAT I1\nSET I1 2147483647\nINC I1\nINIT\nBEGIN\nEND\n");
+  REQUIRE_FALSE(overflow.empty());
+  CHECK_MESSAGE(overflow[0].line == 2, overflow[0].format());
+  CHECK_MESSAGE(overflow[0].message.find("range") != std::string::npos, overflow[0].format());
+}
+
 TEST_CASE("a 1,000,000-line file: bounded time, capped diagnostics") {
   std::string valid = "CREAT I1\nSET I1 0\n";
   valid.reserve(10'000'000);

@@ -1,6 +1,7 @@
 // Timing, limits, each injected fault and the emergency stop of the simulator.
 #include <doctest/doctest.h>
 
+#include "sortcell/bus/blended_motion.hpp"
 #include "sortcell/bus/emergency.hpp"
 #include "sortcell/conformance/environment.hpp"
 #include "sortcell/joint_bus.hpp"
@@ -15,11 +16,14 @@ const std::string kJoints =
 
 std::shared_ptr<JointBus> bus_with(TestEnvironment& env, const std::string& extra = "") {
   static auto lib = open_library(SORTCELL_TEST_PLUGIN);
-  auto bus = configured<JointBus>(*lib, env, "{" + kJoints + (extra.empty() ? "" : ", " + extra) + "}");
+  auto bus =
+      configured<JointBus>(*lib, env, "{" + kJoints + (extra.empty() ? "" : ", " + extra) + "}");
   REQUIRE(bus->enable().ok());
   return bus;
 }
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 }  // namespace
 
 TEST_CASE("simulator: trapezoidal timing follows the slowest joint's limits") {
@@ -79,7 +83,8 @@ TEST_CASE("simulator: a joint reporting an error stops every joint mid-move") {
 
 TEST_CASE("simulator: a silent joint is noticed after the response timeout") {
   TestEnvironment env;
-  auto bus = bus_with(env, "response_timeout: 0.2, faults: [{kind: silent, joint: a, at_time: 1.0}]");
+  auto bus =
+      bus_with(env, "response_timeout: 0.2, faults: [{kind: silent, joint: a, at_time: 1.0}]");
   auto r = bus->move({2.0, 0.0}, 0.0);
   REQUIRE_FALSE(r.ok());
   CHECK(contains(r.message(), "stopped responding"));
@@ -91,9 +96,10 @@ TEST_CASE("simulator: a silent joint is noticed after the response timeout") {
 
 TEST_CASE("simulator: a lost command and a following error are detected") {
   TestEnvironment env;
-  auto bus = bus_with(env,
-                      "following_window: 0.05, faults: [{kind: lost_command, joint: b, at_command: 1},"
-                      " {kind: following_error, joint: a, at_command: 2}]");
+  auto bus =
+      bus_with(env,
+               "following_window: 0.05, faults: [{kind: lost_command, joint: b, at_command: 1},"
+               " {kind: following_error, joint: a, at_command: 2}]");
   auto lost = bus->move({0.0, 0.5}, 0.0);
   REQUIRE_FALSE(lost.ok());
   CHECK(contains(lost.message(), "command lost"));
@@ -143,4 +149,32 @@ TEST_CASE("simulator: the session's stop flag interrupts a realtime move") {
   CHECK(contains(r.message(), "stopped"));
   CHECK(bus->state()->positions[0] == 0.0);
   flag->store(false);
+}
+
+TEST_CASE("simulator: pass() goes through a target at constant speed, within the limits") {
+  TestEnvironment env;
+  auto bus = bus_with(env);
+  auto* blended = dynamic_cast<bus::BlendedMotion*>(bus.get());
+  REQUIRE(blended);
+  // 0.2 rad in 0.4 s: constant 0.5 rad/s, and still moving at the end.
+  REQUIRE(blended->pass({0.2, 0.0}, 0.4).ok());
+  CHECK(env.clock().now() == doctest::Approx(0.4));
+  auto s = bus->state();
+  CHECK(s->positions[0] == doctest::Approx(0.2));
+  CHECK(s->velocities[0] == doctest::Approx(0.5));
+  // Too fast for joint b (0.5 rad/s): the row is stretched to its velocity limit.
+  REQUIRE(blended->pass({0.2, 0.5}, 0.1).ok());
+  CHECK(env.clock().now() == doctest::Approx(0.4 + 1.0));
+  CHECK(bus->state()->velocities[1] == doctest::Approx(0.5));
+  // The last row of a motion is a move: it ends at rest.
+  REQUIRE(bus->move({0.3, 0.5}, 0.2).ok());
+  CHECK(bus->state()->velocities[0] == 0.0);
+  // Refused like move(): outside the limits, and after a stop until enabled again.
+  auto outside = blended->pass({0.3, 1.5}, 0.1);
+  REQUIRE_FALSE(outside.ok());
+  CHECK(contains(outside.message(), "outside its limits"));
+  REQUIRE(bus->stop().ok());
+  CHECK_FALSE(blended->pass({0.0, 0.0}, 1.0).ok());
+  REQUIRE(bus->enable().ok());
+  CHECK(blended->pass({0.0, 0.0}, 1.0).ok());
 }
