@@ -45,6 +45,7 @@ foreach(list_file IN LISTS plugin_lists)
 endforeach()
 
 add_subdirectory(tools)
+add_subdirectory(bench)
 
 if(SORTCELL_BUILD_TESTS)
   add_subdirectory(tests)

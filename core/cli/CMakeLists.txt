@@ -14,7 +14,8 @@ add_executable(sortcell
   cmd_listen.cpp
   cmd_say.cpp
   cmd_eval_speech.cpp
-  recognition_support.cpp)
+  recognition_support.cpp
+  recognition_image.cpp)
 target_link_libraries(sortcell PRIVATE sortcell_kernel CLI11::CLI11)
 target_link_libraries(sortcell PRIVATE sortcell_perception sortcell_scene sortcell_render)
 target_link_libraries(sortcell PRIVATE sortcell_program sortcell_understanding)

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "recognition_image.hpp"
 #include "recognition_support.hpp"
 #include "sortcell/kernel/cell.hpp"
 #include "sortcell/recogniser.hpp"
@@ -23,27 +24,11 @@ struct RecogniseOptions {
   bool timings = false;
 };
 
-// The frame's colour image with a cross on each object's centre: green for named
-// objects, red for unknown ones.
+// The frame's colour image with what was recognised drawn on it.
 Status write_overlay(const std::string& path, const Frame& frame, const SemanticMap& map) {
   render::Image image = render::colour_image(*frame.cloud);
   if (image.width == 0) return make_error(path + ": the cloud has no image grid to draw");
-  const auto& in = frame.camera.intrinsics;
-  const Eigen::Isometry3d T = frame.camera.T_robot_camera.inverse();
-  for (const auto& o : map.objects) {
-    if (o.category == "container") continue;
-    const Eigen::Vector3d c = T * o.pose.translation();
-    if (c.z() <= 0) continue;
-    const int u = static_cast<int>(in.fx * c.x() / c.z() + in.cx);
-    const int v = static_cast<int>(in.fy * c.y() / c.z() + in.cy);
-    const bool known = o.name != "unknown";
-    for (int d = -6; d <= 6; ++d)
-      for (auto [x, y] : {std::pair{u + d, v}, std::pair{u, v + d}}) {
-        if (x < 0 || y < 0 || x >= image.width || y >= image.height) continue;
-        auto* px = &image.rgb[(static_cast<std::size_t>(y) * image.width + x) * 3];
-        px[0] = known ? 0 : 255, px[1] = known ? 255 : 0, px[2] = 0;
-      }
-  }
+  draw_recognition(image, frame.camera, map);
   return render::write_png(path, image);
 }
 
@@ -109,7 +94,7 @@ void add_recognise_command(CLI::App& root) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", opt->out, "Write the semantic map here instead of stdout");
   cmd->add_flag("--timings", opt->timings, "Print per-stage milliseconds as JSON on stderr");
-  cmd->add_option("--image", opt->image, "Write the colour image with object centres marked (PNG)");
+  cmd->add_option("--image", opt->image, "Draw boxes, axes and labels on the colour image (PNG)");
   cmd->callback([opt] { finish(run(*opt)); });
 }
 
