@@ -223,7 +223,10 @@ void read_plugins(Checker& check, const YAML::Node& plugins, const fs::path& bas
 
 void check_plugins(Checker& check, const CellConfig& config) {
   const auto policy = default_search_policy(config.allow_untrusted_plugins);
-  for (const auto& [role, choice] : config.plugins) {
+  // Named references, not a structured binding: clang before 16 cannot capture one in a lambda.
+  for (const auto& entry : config.plugins) {
+    const std::string& role = entry.first;
+    const PluginChoice& choice = entry.second;
     const YAML::Mark mark = [&] {
       YAML::Mark m;
       m.line = choice.line - 1;
