@@ -147,7 +147,9 @@ void read_cell(Checker& check, const YAML::Node& cell, const fs::path& base, Cel
       check.error(cell["viewpoint"], "cell.viewpoint: expected robot or operator");
   }
   if (cell["camera"]) read_camera(check, cell["camera"], base, g.camera);
-  if (const auto table = cell["table"]) {
+  if (const auto table = cell["table"]; table && !table.IsMap()) {
+    check.error(table, "cell.table: expected a map {min: [x, y, z], max: [x, y, z]}");
+  } else if (table) {
     check.keys(table, {"min", "max"}, "cell.table");
     if (table["min"]) g.table_min = check.vec3(table["min"], "cell.table.min").value_or(g.table_min);
     if (table["max"]) g.table_max = check.vec3(table["max"], "cell.table.max").value_or(g.table_max);
@@ -287,9 +289,15 @@ Result<CellConfig> load_cell_config(const fs::path& file, bool with_plugins) {
       check.error(root["allow_untrusted_plugins"], "allow_untrusted_plugins: expected true or false");
     }
   }
-  if (root["cell"]) read_cell(check, root["cell"], base, out);
-  if (root["plugins"]) read_plugins(check, root["plugins"], base, out);
-  else check.error(root, "missing key 'plugins' (which plugin serves each role)");
+  // yaml-cpp throws on a subscript of a scalar; whatever shape slips past the checks
+  // becomes a diagnostic at its node, never an escaped exception.
+  try {
+    if (root["cell"]) read_cell(check, root["cell"], base, out);
+    if (root["plugins"]) read_plugins(check, root["plugins"], base, out);
+    else check.error(root, "missing key 'plugins' (which plugin serves each role)");
+  } catch (const YAML::Exception& e) {
+    check.error(e.mark, "unexpected structure: " + e.msg);
+  }
 
   const std::string stem = out.file.stem().string();
   out.state_dir = root["state_dir"] && root["state_dir"].IsScalar()
