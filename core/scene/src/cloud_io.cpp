@@ -190,6 +190,9 @@ Result<Cloud::Ptr> load_cloud(const std::filesystem::path& path) {
         return file_error(path, "malformed PCD header");
       }
       const std::size_t declared = static_cast<std::size_t>(blob.width) * blob.height;
+      // PCL's read() dereferences a null buffer for a header without fields or points.
+      if (blob.fields.empty()) return file_error(path, "malformed PCD header");
+      if (declared == 0) return file_error(path, "the cloud is empty (no finite point)");
       blob = pcl::PCLPointCloud2();
       if (reader.read(path.string(), blob, origin, orientation, version) < 0) {
         return file_error(path, fmt::format("cannot read the PCD data (truncated or corrupt; "
