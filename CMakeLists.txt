@@ -13,6 +13,7 @@ endif()
 
 set(SORTCELL_SANITIZE OFF CACHE STRING "OFF, address (ASan + UBSan) or thread (TSan)")
 option(SORTCELL_BUILD_TESTS "Build the tests" ON)
+option(SORTCELL_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; see tools/fuzz.sh)" OFF)
 set(SORTCELL_SKIP_PLUGINS "" CACHE STRING "Plugin folders under plugins/ not to build (;-list)")
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
@@ -49,6 +50,9 @@ add_subdirectory(bench)
 
 if(SORTCELL_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(SORTCELL_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(SortcellInstall)

@@ -1,0 +1,5 @@
+version: 1
+cell:
+  table: 5
+  slots: 3
+plugins: {}
