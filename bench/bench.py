@@ -832,20 +832,49 @@ def main():
     ap.add_argument("--keep", action="store_true", help="keep the temporary folder")
     ap.add_argument("--only", default="recognition,scaling,sessions,images",
                     help="comma-separated parts (for trying the bench out)")
+    ap.add_argument("--sessions-json", default="",
+                    help="write the session rows here (with --only sessions) or read them")
+    ap.add_argument("--serial", action="store_true",
+                    help="run the sessions after the rest instead of beside it")
     args = ap.parse_args()
     b = Bench(args)
     parts = args.only.split(",")
     log(f"temporary folder {b.tmp}")
     b.session_rows, b.pictures = [], {}
-    b.make_scenes()
+    child = None
+    if not args.serial and "sessions" in parts and len(parts) > 1:
+        # Two cores: the sessions run beside the recognition measurements, in a second process.
+        args.sessions_json = os.path.join(b.tmp, "sessions.json")
+        child = subprocess.Popen([sys.executable, os.path.abspath(__file__), "--only", "sessions",
+                                  "--sessions-json", args.sessions_json, "--build", args.build]
+                                 + (["--quick"] if args.quick else []))
+        parts.remove("sessions")
+    if args.only != "sessions":
+        b.make_scenes()
     if "recognition" in parts:
         b.recognition()
     if "scaling" in parts:
         b.scaling()
     if "images" in parts:
         b.images()
+    if child and child.wait() != 0:
+        sys.exit("bench: error: the sessions process failed")
     if "sessions" in parts:
         b.sessions()
+        if args.sessions_json:
+            with open(args.sessions_json, "w") as f:
+                json.dump(b.session_rows, f)
+    elif args.sessions_json:
+        # Measured by a parallel `--only sessions` run of this bench: wait for it.
+        for _ in range(720):
+            if os.path.exists(args.sessions_json):
+                break
+            time.sleep(5)
+        with open(args.sessions_json) as f:
+            b.session_rows = json.load(f)
+    if args.only == "sessions":
+        log(f"wrote {args.sessions_json}")
+        return
     write_report(b, b.load_rows(), args)
     log(f"wrote {b.out_md} in {(time.time() - b.t_start) / 60:.1f} min")
     if not args.keep:

@@ -264,7 +264,6 @@ int osd_truth(const std::string& pcd, const std::string& out_dir) {
     ++n;
   }
   SemanticMap truth;
-  truth.frame = "camera";
   for (const auto& [group, acc] : groups) {
     SceneObject o;
     o.id = static_cast<int>(group);
