@@ -2,9 +2,12 @@
 // Runs the cell's recogniser over scenes with ground truth and prints a
 // Table-4-style table per dataset. A DIR is a scene (scene.pcd, truth.xml,
 // camera.yaml), a dataset (scene folders) or a folder of datasets (DIR/<set>/scene_*).
-// Times are pipeline times: file loading is excluded.
+// Times are pipeline times: file loading is excluded. Beside wall time the table
+// gives the process CPU time of each recognition (all threads), which another
+// process's load on the machine does not inflate.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <iostream>
 
 #include "commands.hpp"
@@ -97,7 +100,9 @@ int run(const EvalOptions& opt) {
         frame.cloud = *cloud;
         frame.origin = (dir / "scene.pcd").string();
         const auto t0 = std::chrono::steady_clock::now();
+        const std::clock_t c0 = std::clock();
         auto result = (*recogniser)->recognise(frame);
+        const double cpu_ms = 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                 .count();
@@ -105,7 +110,7 @@ int run(const EvalOptions& opt) {
         SemanticMap found;
         found.objects = result->objects;
         const auto score = perception::score_scene(found, *truth);
-        acc.add(score, ms, result->stage_ms);
+        acc.add(score, ms, result->stage_ms, cpu_ms);
         if (opt.verbose)
           for (const auto& note : score.notes) std::cerr << dir.string() << ": " << note << '\n';
       }

@@ -219,6 +219,7 @@ Eigen::Matrix4d refine(const Cloud& scene, const pcl::Indices& region, const Mod
     std::vector<Eigen::Vector3d> from, to;
     for (int i : region) {
       const Eigen::Vector3d p = (T * scene[i].getVector3fMap().cast<double>().homogeneous()).head<3>();
+      if (!p.allFinite()) continue;  // a NaN scene point (the k-d tree asserts on it)
       pcl::PointXYZRGBA q;
       q.getVector3fMap() = p.cast<float>();
       if (model.tree.nearestKSearch(q, 1, nn, d2) < 1 || d2[0] > max2) continue;
@@ -229,6 +230,7 @@ Eigen::Matrix4d refine(const Cloud& scene, const pcl::Indices& region, const Mod
     Eigen::Matrix3Xd a(3, from.size()), b(3, from.size());
     for (std::size_t c = 0; c < from.size(); ++c) a.col(c) = from[c], b.col(c) = to[c];
     Eigen::Matrix4d delta = fit(a, b, o.estimate_scale);
+    if (!delta.allFinite()) break;  // degenerate correspondences: keep the last pose
     T = delta * T;
     if (o.estimate_scale) {  // keep the measured size within its bounds
       const double s = std::cbrt(T.topLeftCorner<3, 3>().determinant());
@@ -254,6 +256,7 @@ Verdict verify(const Cloud& scene, const pcl::KdTreeFLANN<pcl::PointXYZRGBA>& sc
   Verdict v;
   const double max2 = o.verify_distance * o.verify_distance;
   const Eigen::Matrix4d scene_to_model = model_to_scene.inverse();
+  if (!model_to_scene.allFinite() || !scene_to_model.allFinite()) return v;
   const double scale = std::cbrt(model_to_scene.topLeftCorner<3, 3>().determinant());
   pcl::Indices nn(1);
   std::vector<float> d2(1);
@@ -263,7 +266,7 @@ Verdict verify(const Cloud& scene, const pcl::KdTreeFLANN<pcl::PointXYZRGBA>& sc
     pcl::PointXYZRGBA q;
     q.getVector3fMap() =
         (scene_to_model * scene[i].getVector3fMap().cast<double>().homogeneous()).head<3>().cast<float>();
-    if (model.tree.nearestKSearch(q, 1, nn, d2) < 1) continue;
+    if (!q.getVector3fMap().allFinite() || model.tree.nearestKSearch(q, 1, nn, d2) < 1) continue;
     const double d2_scene = d2[0] * scale * scale;
     if (d2_scene > max2) continue;
     v.supporting.push_back(i);
@@ -292,7 +295,7 @@ Verdict verify(const Cloud& scene, const pcl::KdTreeFLANN<pcl::PointXYZRGBA>& sc
     ++facing;
     pcl::PointXYZRGBA q;
     q.getVector3fMap() = w.cast<float>();
-    if (scene_tree.nearestKSearch(q, 1, nn, d2) >= 1 && d2[0] <= max2) ++seen;
+    if (w.allFinite() && scene_tree.nearestKSearch(q, 1, nn, d2) >= 1 && d2[0] <= max2) ++seen;
   }
   v.visible = facing ? static_cast<double>(seen) / facing : 0.0;
   const double geometry = std::sqrt(v.support * v.visible);

@@ -111,9 +111,11 @@ SceneScore score_scene(const SemanticMap& recognised, const SemanticMap& truth,
 }
 
 void DatasetAccumulator::add(const SceneScore& score, double total_ms,
-                             const std::vector<std::pair<std::string, double>>& stage_ms) {
+                             const std::vector<std::pair<std::string, double>>& stage_ms,
+                             double cpu_ms) {
   scores_.push_back(score);
   times_.push_back(total_ms);
+  if (cpu_ms >= 0) cpu_times_.push_back(cpu_ms);
   for (const auto& [stage, ms] : stage_ms) {
     auto it = std::find_if(stage_sums_.begin(), stage_sums_.end(),
                            [&](const auto& s) { return s.first == stage; });
@@ -163,12 +165,19 @@ DatasetSummary DatasetAccumulator::summary() const {
     s.rmse_size = std::sqrt(ss / n);
   }
   if (nr > 0) s.rmse_rotation_deg = std::sqrt(sr / nr);
-  if (!times_.empty()) {
-    std::vector<double> t = times_;
+  const auto median = [](std::vector<double> t) {
     std::sort(t.begin(), t.end());
+    return t.size() % 2 ? t[t.size() / 2] : 0.5 * (t[t.size() / 2 - 1] + t[t.size() / 2]);
+  };
+  if (!cpu_times_.empty()) {
+    s.mean_cpu_ms = std::accumulate(cpu_times_.begin(), cpu_times_.end(), 0.0) / cpu_times_.size();
+    s.median_cpu_ms = median(cpu_times_);
+  }
+  if (!times_.empty()) {
+    const std::vector<double>& t = times_;
     s.mean_ms = std::accumulate(t.begin(), t.end(), 0.0) / t.size();
-    s.median_ms = t.size() % 2 ? t[t.size() / 2] : 0.5 * (t[t.size() / 2 - 1] + t[t.size() / 2]);
-    s.max_ms = t.back();
+    s.median_ms = median(t);
+    s.max_ms = *std::max_element(t.begin(), t.end());
     for (const auto& [stage, sum] : stage_sums_)
       s.mean_stage_ms.emplace_back(stage, sum / t.size());
   }
@@ -196,6 +205,15 @@ std::string format_table(const std::vector<DatasetSummary>& datasets) {
   row("objects (truth)", [](const DatasetSummary& d) { return std::to_string(d.truth); });
   row("mean time (ms)", [&](const DatasetSummary& d) { return fmt("%.2f", d.mean_ms); });
   row("median time (ms)", [&](const DatasetSummary& d) { return fmt("%.2f", d.median_ms); });
+  const bool cpu = std::any_of(datasets.begin(), datasets.end(),
+                               [](const DatasetSummary& d) { return d.median_cpu_ms.has_value(); });
+  if (cpu) {
+    auto opt = [&](const std::optional<double>& v) {
+      return v ? fmt("%.2f", *v) : std::string("-");
+    };
+    row("mean CPU (ms)", [&](const DatasetSummary& d) { return opt(d.mean_cpu_ms); });
+    row("median CPU (ms)", [&](const DatasetSummary& d) { return opt(d.median_cpu_ms); });
+  }
   row("accurate (%)", [&](const DatasetSummary& d) { return fmt("%.1f", 100 * d.accurate_rate); });
   row("missed (%)", [&](const DatasetSummary& d) { return fmt("%.1f", 100 * d.missed_rate); });
   row("false (%)", [&](const DatasetSummary& d) { return fmt("%.1f", 100 * d.false_rate); });

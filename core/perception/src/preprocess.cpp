@@ -57,15 +57,26 @@ WorkArea work_area(const CellGeometry& cell, double below, double above) {
 }
 
 Cloud::Ptr to_robot_frame(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_camera) {
-  auto out = std::make_shared<Cloud>(camera_cloud);
-  const Eigen::Isometry3f T = T_robot_camera.cast<float>();
-  for (auto& p : out->points) {
-    if (!finite(p)) continue;
-    p.getVector3fMap() = T * p.getVector3fMap();
-  }
-  out->sensor_origin_ = Eigen::Vector4f::Zero();
-  out->sensor_orientation_ = Eigen::Quaternionf::Identity();
+  auto out = std::make_shared<Cloud>();
+  to_robot_frame(camera_cloud, T_robot_camera, *out);
   return out;
+}
+
+void to_robot_frame(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_camera,
+                    Cloud& out) {
+  const Eigen::Isometry3f T = T_robot_camera.cast<float>();
+  out.points.resize(camera_cloud.size());
+  for (std::size_t i = 0; i < camera_cloud.size(); ++i) {
+    auto p = camera_cloud[i];
+    if (finite(p)) p.getVector3fMap() = T * p.getVector3fMap();
+    out.points[i] = p;
+  }
+  out.width = camera_cloud.width;
+  out.height = camera_cloud.height;
+  out.is_dense = camera_cloud.is_dense;
+  out.header = camera_cloud.header;
+  out.sensor_origin_ = Eigen::Vector4f::Zero();
+  out.sensor_orientation_ = Eigen::Quaternionf::Identity();
 }
 
 Indices finite_points(const Cloud& cloud) {
@@ -93,9 +104,13 @@ Result<Plane> fit_plane(const Cloud& cloud, const Indices& indices, const PlaneO
   if (indices.size() < 3) return make_error("too few points to fit a table plane");
   std::mt19937 rng(options.seed);
   // Hypotheses are scored on at most 4000 points; the winner is refined on all.
+  // A partial Fisher-Yates shuffle: only the 4000 drawn need moving.
   Indices sample = indices;
   if (sample.size() > 4000) {
-    std::shuffle(sample.begin(), sample.end(), rng);
+    for (std::size_t i = 0; i < 4000; ++i) {
+      std::uniform_int_distribution<std::size_t> rest(i, sample.size() - 1);
+      std::swap(sample[i], sample[rest(rng)]);
+    }
     sample.resize(4000);
   }
   const Eigen::Vector3d axis = options.axis.normalized();
@@ -124,15 +139,20 @@ Result<Plane> fit_plane(const Cloud& cloud, const Indices& indices, const PlaneO
   if (best_count < 3) return make_error("no table plane found");
   Plane plane;
   plane.coefficients = best;
-  // Two rounds of least-squares refinement on the inliers of all points.
+  // Two rounds of least-squares refinement on the inliers among at most ~20000
+  // evenly spread points (more do not move a plane measurably), then the inliers of all.
+  const std::size_t stride = std::max<std::size_t>(1, indices.size() / 20000);
   for (int round = 0; round < 2; ++round) {
-    plane.inliers.clear();
-    for (int i : indices)
-      if (std::abs(plane.signed_distance(pos(cloud[i]))) <= options.distance)
-        plane.inliers.push_back(i);
-    if (plane.inliers.size() < 3) break;
-    plane.coefficients = fit_least_squares(cloud, plane.inliers, axis);
+    Indices support;
+    for (std::size_t k = 0; k < indices.size(); k += stride)
+      if (std::abs(plane.signed_distance(pos(cloud[indices[k]]))) <= options.distance)
+        support.push_back(indices[k]);
+    if (support.size() < 3) break;
+    plane.coefficients = fit_least_squares(cloud, support, axis);
   }
+  for (int i : indices)
+    if (std::abs(plane.signed_distance(pos(cloud[i]))) <= options.distance)
+      plane.inliers.push_back(i);
   const double fraction = static_cast<double>(plane.inliers.size()) / indices.size();
   if (fraction < options.min_inlier_fraction)
     return make_error("no table plane found (best plane holds " +

@@ -89,3 +89,19 @@ TEST_CASE("dataset summary: rates, RMSE, median time, table") {
   CHECK(table.find("accurate (%)") != std::string::npos);
   CHECK(table.find("66.7") != std::string::npos);
 }
+
+TEST_CASE("CPU time rows appear only when CPU time was measured") {
+  SemanticMap truth;
+  truth.objects = {object("apple", "red", 0.5, 0.0)};
+  DatasetAccumulator wall("W");
+  wall.add(score_scene(truth, truth), 9.0, {});
+  CHECK_FALSE(wall.summary().median_cpu_ms.has_value());
+  CHECK(format_table({wall.summary()}).find("CPU") == std::string::npos);
+  DatasetAccumulator cpu("C");
+  for (double ms : {3.0, 1.0, 8.0}) cpu.add(score_scene(truth, truth), 20.0, {}, ms);
+  const DatasetSummary d = cpu.summary();
+  REQUIRE(d.median_cpu_ms.has_value());
+  CHECK(*d.median_cpu_ms == doctest::Approx(3.0));
+  CHECK(*d.mean_cpu_ms == doctest::Approx(4.0));
+  CHECK(format_table({d}).find("median CPU (ms)") != std::string::npos);
+}

@@ -1,5 +1,6 @@
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <random>
 
 #include "scene_fixture.hpp"
@@ -82,4 +83,23 @@ TEST_CASE("work area of a cell spans its table") {
   CHECK(area.min.x() == doctest::Approx(0.25));
   CHECK(area.max.z() == doctest::Approx(0.2));
   CHECK(area.min.z() == doctest::Approx(-0.01));
+}
+
+TEST_CASE("to_robot_frame into a kept cloud equals the allocating form, frame after frame") {
+  auto frame = fixture::render(two_fruit(), kCamera);
+  const auto expected = to_robot_frame(*frame, kCamera);
+  sortcell::Cloud kept;
+  for (int round = 0; round < 2; ++round) {  // the second round reuses the storage
+    to_robot_frame(*frame, kCamera, kept);
+    REQUIRE(kept.size() == expected->size());
+    CHECK(kept.width == frame->width);
+    CHECK(kept.height == frame->height);
+    int differ = 0;
+    for (std::size_t i = 0; i < kept.size(); ++i) {
+      const auto &a = kept[i], &b = (*expected)[i];
+      const bool both_nan = std::isnan(a.x) && std::isnan(b.x);
+      if (!both_nan && (a.getVector3fMap() - b.getVector3fMap()).norm() > 1e-6f) ++differ;
+    }
+    CHECK(differ == 0);
+  }
 }

@@ -62,6 +62,9 @@ struct DatasetSummary {
   double rmse_x = 0, rmse_y = 0, rmse_z = 0, rmse_position = 0, rmse_size = 0;  // m
   std::optional<double> rmse_rotation_deg;  // when any non-symmetric object was found
   double mean_ms = 0, median_ms = 0, max_ms = 0;
+  // Process CPU time per scene (all threads), when the caller measured it: on a
+  // machine shared with other work, wall time mostly measures the others.
+  std::optional<double> mean_cpu_ms, median_cpu_ms;
   std::vector<std::pair<std::string, double>> mean_stage_ms;  // pipeline order
 };
 
@@ -69,14 +72,15 @@ struct DatasetSummary {
 class DatasetAccumulator {
  public:
   explicit DatasetAccumulator(std::string name) : name_(std::move(name)) {}
+  // cpu_ms < 0: not measured.
   void add(const SceneScore& score, double total_ms,
-           const std::vector<std::pair<std::string, double>>& stage_ms);
+           const std::vector<std::pair<std::string, double>>& stage_ms, double cpu_ms = -1);
   DatasetSummary summary() const;
 
  private:
   std::string name_;
   std::vector<SceneScore> scores_;
-  std::vector<double> times_;
+  std::vector<double> times_, cpu_times_;
   std::vector<std::pair<std::string, double>> stage_sums_;
 };
 

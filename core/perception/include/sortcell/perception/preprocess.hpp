@@ -31,6 +31,9 @@ WorkArea work_area(const CellGeometry& cell, double below = 0.02, double above =
 // The frame's cloud moved into the robot frame. Width, height and NaN points are
 // kept, so the result is still organised when the input was.
 Cloud::Ptr to_robot_frame(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_camera);
+// The same into `out`, reusing its storage: a recogniser that keeps `out` between
+// frames saves allocating (and page-faulting in) a full frame every time.
+void to_robot_frame(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_camera, Cloud& out);
 
 // Indices of the finite points (x, y, z all finite).
 Indices finite_points(const Cloud& cloud);
