@@ -6,7 +6,6 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -20,6 +19,8 @@
 #include "sortcell/language_backend.hpp"
 #include "sortcell/program/executor.hpp"
 #include "sortcell/program/intention.hpp"
+#include "sortcell/program/safety.hpp"
+#include "sortcell/program/stop_signal.hpp"
 #include "sortcell/recogniser.hpp"
 #include "sortcell/rule_matcher.hpp"
 #include "sortcell/scene/semantic_map_io.hpp"
@@ -31,11 +32,6 @@ namespace {
 
 constexpr const char* kPaperRule = "Place all red apples in the left basket.";
 constexpr std::uintmax_t kMaxProgramBytes = 256u << 20;  // a program larger than this is refused
-
-std::atomic<bool>* g_stop = nullptr;
-extern "C" void request_stop(int) {
-  if (g_stop) g_stop->store(true);
-}
 
 struct ProgramOptions {
   std::string mode;  // check | compile | run
@@ -90,10 +86,18 @@ int run_file(const ProgramOptions& o) {
   kernel::CellOptions cell_options;
   auto config = kernel::load_cell_config(o.config);
   if (!config) return user_error(config.error());
-  // Simulated joints and the dry run take simulated time; real drives take real time.
+  // Simulated joints and drives (socketcan over a socketpair) and the dry run take
+  // simulated time; real drives take real time.
   const auto bus_choice = config->plugins.find("joint_bus");
-  const bool real_drives =
-      bus_choice != config->plugins.end() && bus_choice->second.plugin != "simulator";
+  const bool real_drives = [&] {
+    if (bus_choice == config->plugins.end()) return false;
+    const kernel::PluginChoice& bus = bus_choice->second;
+    if (bus.plugin == "simulator") return false;
+    const YAML::Node transport =
+        bus.params && bus.params.IsMap() ? bus.params["transport"] : YAML::Node();
+    return !(bus.plugin == "socketcan" && transport && transport.IsScalar() &&
+             transport.Scalar() == "socketpair");
+  }();
   cell_options.simulated_clock = o.dry_run || !real_drives;
   if (!o.state.empty()) cell_options.state_dir = o.state;
   auto cell = kernel::Cell::open(std::move(*config), cell_options);
@@ -102,6 +106,19 @@ int run_file(const ProgramOptions& o) {
   if (!language) return user_error(language.error());
   auto matrix = (*language)->compile(*source, o.file);
   if (!matrix) return user_error(matrix.error());
+  // Safe motion: what the cell's limits refuse is an error of the program, at its line.
+  auto limits = program::read_cell_limits((*cell)->config().root, (*cell)->config().file.string());
+  if (!limits) return user_error(limits.error());
+  if (Kinematics* arm = (*cell)->kinematics()) {
+    std::string refused;
+    for (const auto& v : program::check_motion(*matrix, *arm, (*cell)->geometry(), *limits)) {
+      const Diagnostic d{o.file, matrix->rows[v.row].source_line, 1,
+                         "motion refused: " + v.message};
+      if (!refused.empty()) refused += '\n';
+      refused += d.format();
+    }
+    if (!refused.empty()) return user_error(make_error(refused));
+  }
 
   if (o.mode == "check") {
     std::cout << o.file << ": ok (" << matrix->rows.size() << " rows)\n";
@@ -146,13 +163,16 @@ int run_file(const ProgramOptions& o) {
       return make_error("stopped by the operator");
     return {};
   };
+  exec.arm = (*cell)->kinematics();
+  exec.cell = &(*cell)->geometry();
+  exec.limits = *limits;
   program::Executor executor(exec);
-  g_stop = &(*cell)->stop_flag();
-  std::signal(SIGINT, request_stop);
   const double start = (*cell)->clock().now();
-  auto status = executor.run(*matrix, *bus, (*cell)->clock(), g_stop);
-  std::signal(SIGINT, SIG_DFL);
-  g_stop = nullptr;
+  Status status;
+  {
+    program::StopOnSignal on_signal((*cell)->stop_flag());  // Ctrl-C stops the arm, not the process
+    status = executor.run(*matrix, *bus, (*cell)->clock(), &(*cell)->stop_flag());
+  }
   if (!status) {
     std::cerr << o.file << ": error: " << status.message() << '\n';
     return kExitUserError;
@@ -267,10 +287,10 @@ void add_program_command(CLI::App& root) {
     auto* cmd = program->add_subcommand(mode, what);
     cmd->add_option("FILE", o->file, "Program (.rl)")->required()->check(CLI::ExistingFile);
     cmd->add_option("--config", o->config, "Cell config")->check(CLI::ExistingFile);
-    if (o->mode == "run") {
+    cmd->add_option("--state", o->state,
+                    "State folder (the simulated world) instead of the config's");
+    if (o->mode == "run")
       cmd->add_flag("--dry-run", o->dry_run, "Everything up to the bus, which only logs");
-      cmd->add_option("--state", o->state, "State folder (the simulated world) instead of the config's");
-    }
     cmd->callback([o] { finish(run_file(*o)); });
   }
   auto o = std::make_shared<ProgramOptions>();

@@ -273,7 +273,13 @@ class SocketCanBus final : public JointBus, public bus::EmergencyStop {
       Drive& dr = drives_[i];
       const double a = dr.cfg.limit.acceleration * speed_scale_;
       const double d = std::abs(target[i] - dr.radians());
-      const double cruise = total > 0 ? (a * total - std::sqrt(std::max(0.0, a * a * total * total - 4 * a * d))) / 2 : 0;
+      // A joint that barely moves still gets a usable speed (1 % of its limit): its
+      // position feedback may be a few counts off its last target, and at the
+      // 1 count/s a zero distance would give, closing that gap would take seconds.
+      const double peak =
+          total > 0 ? (a * total - std::sqrt(std::max(0.0, a * a * total * total - 4 * a * d))) / 2
+                    : 0;
+      const double cruise = std::max(peak, 0.01 * dr.cfg.limit.velocity * speed_scale_);
       const auto v_counts = static_cast<std::uint32_t>(std::max(1.0, std::ceil(cruise * dr.cfg.counts_per_radian)));
       const auto a_counts = static_cast<std::uint32_t>(std::max(1.0, std::ceil(a * dr.cfg.counts_per_radian)));
       if (v_counts != dr.velocity) {

@@ -328,7 +328,9 @@ void SimulatedDrive::move_profile(double dt) {
           moving_ = false;
           target_reached_ = true;
         } else {
-          if (v == 0) v = dir * std::min(acc * dt, vmax);  // creep the last counts
+          // Creep the last counts, never past the target: a creep step longer than
+          // the gap would swing around it forever without ever arriving.
+          if (v == 0) v = dir * std::min({acc * dt, vmax, std::abs(remaining) / dt});
           demand_ += v * dt;
           velocity_ = v;
         }

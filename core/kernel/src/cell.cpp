@@ -6,6 +6,7 @@
 #include "sortcell/kernel/loader.hpp"
 
 #include "sortcell/kinematics/arm.hpp"
+#include "sortcell/program/safety.hpp"
 #include "sortcell/scene/world.hpp"
 
 namespace sortcell::kernel {
@@ -48,7 +49,10 @@ FaultInjector& Cell::faults() { return services_->faults; }
 
 Kinematics* Cell::kinematics() {
   if (!services_->kinematics && !config_.geometry.arm_description.empty()) {
-    auto arm = kinematics::load_arm(config_.geometry.arm_description);
+    // The acceleration limits of cell.limits (URDF has none); the config check read them already.
+    auto limits = program::read_cell_limits(config_.root, config_.file.string());
+    auto arm = kinematics::load_arm(config_.geometry.arm_description, "base_link", "tool0",
+                                    limits ? limits->accelerations : std::vector<double>{});
     if (!arm) {
       spdlog::error("{}", arm.message());
       return nullptr;

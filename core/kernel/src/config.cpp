@@ -5,6 +5,7 @@
 #include "sortcell/kernel/cell.hpp"
 #include "sortcell/kernel/loader.hpp"
 
+#include "sortcell/program/safety.hpp"
 #include "sortcell/scene/camera_io.hpp"
 
 namespace sortcell::kernel {
@@ -132,7 +133,7 @@ void read_cell(Checker& check, const YAML::Node& cell, const fs::path& base, Cel
     return;
   }
   check.keys(cell, {"name", "language", "viewpoint", "camera", "table", "slots", "arm", "home",
-                    "safe_height", "world"},
+                    "safe_height", "world", "limits"},
              "cell");
   CellGeometry& g = out.geometry;
   if (cell["name"]) g.robot_name = check.string(cell["name"], "cell.name").value_or(g.robot_name);
@@ -177,6 +178,10 @@ void read_cell(Checker& check, const YAML::Node& cell, const fs::path& base, Cel
   if (cell["home"]) g.home = check.vec3(cell["home"], "cell.home").value_or(g.home);
   if (cell["safe_height"])
     g.safe_height = check.number(cell["safe_height"], "cell.safe_height").value_or(g.safe_height);
+  if (cell["limits"]) {  // safe motion (core/program/safety.hpp)
+    if (auto limits = program::read_motion_limits(cell["limits"], check.file()); !limits)
+      check.add_text(limits.message());
+  }
   if (cell["world"]) {
     if (auto w = check.string(cell["world"], "cell.world")) {
       out.world = resolve(base, *w);
