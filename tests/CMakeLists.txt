@@ -32,7 +32,7 @@ endforeach()
 
 # The session, closed loop with the real plugins (slow: labelled `session`).
 add_executable(test_session session/test_session.cpp)
-target_link_libraries(test_session PRIVATE sortcell_kernel doctest::doctest)
+target_link_libraries(test_session PRIVATE sortcell_kernel sortcell::conformance doctest::doctest)
 target_compile_definitions(test_session PRIVATE SORTCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sortcell_target_defaults(test_session)
 add_test(NAME session COMMAND test_session)
@@ -40,7 +40,8 @@ set_tests_properties(session PROPERTIES LABELS "session")
 
 # Killed (kill -9 through the fault points) and restarted; a stop while moving.
 add_executable(test_restart session/test_restart.cpp)
-target_link_libraries(test_restart PRIVATE sortcell_kernel doctest::doctest nlohmann_json::nlohmann_json)
+target_link_libraries(test_restart PRIVATE sortcell_kernel sortcell::conformance doctest::doctest
+  nlohmann_json::nlohmann_json)
 target_compile_definitions(test_restart PRIVATE
   SORTCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SORTCELL_CLI="$<TARGET_FILE:sortcell>")
 add_dependencies(test_restart sortcell)

@@ -11,8 +11,8 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <random>
 
+#include "sortcell/conformance/temp_dir.hpp"
 #include "sortcell/kernel/cell.hpp"
 #include "sortcell/kernel/session.hpp"
 #include "sortcell/scene/world.hpp"
@@ -21,25 +21,13 @@ extern char** environ;
 
 using namespace sortcell;
 using namespace sortcell::kernel;
+using sortcell::conformance::TempDir;
 
 namespace {
 
 const std::filesystem::path kSource = SORTCELL_SOURCE_DIR;
 const std::filesystem::path kConfig = kSource / "configs/fruit_cell.yaml";
 const std::filesystem::path kDialogue = kSource / "examples/fruit_sorting/paper_dialogue.txt";
-
-struct TempDir {
-  TempDir() {
-    std::random_device rd;
-    path = std::filesystem::temp_directory_path() / ("sortcell-restart-" + std::to_string(rd()));
-    std::filesystem::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-  std::filesystem::path path;
-};
 
 // Runs `sortcell run` with SORTCELL_FAULTS set; the raw wait status.
 int run_cli(const std::vector<std::string>& args, const std::string& faults) {
@@ -108,7 +96,7 @@ TEST_CASE("killed at any fault point and restarted: rules kept, nothing placed t
                                            "session.after_grasp=4"};
   for (const auto& point : points) {
     CAPTURE(point);
-    TempDir state;
+    TempDir state{"sortcell-restart"};
     const auto report = state.path / "report.json";
     const int killed = run_cli({"--config", kConfig.string(), "--script", kDialogue.string(),
                                 "--world", (kSource / "configs/worlds/paper.yaml").string(),
@@ -148,7 +136,7 @@ TEST_CASE("killed at any fault point and restarted: rules kept, nothing placed t
 }
 
 TEST_CASE("a stop typed while the arm moves halts the round; a new round works after it") {
-  TempDir dir;
+  TempDir dir{"sortcell-restart"};
   const auto script = dir.path / "stop.txt";
   std::ofstream(script) << "Place all red apples in the left basket.\nwhile moving: stop\n";
   const auto state = dir.path / "state";

@@ -4,31 +4,21 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <fstream>
 #include <map>
-#include <random>
 
+#include "sortcell/conformance/temp_dir.hpp"
 #include "sortcell/kernel/cell.hpp"
 #include "sortcell/kernel/session.hpp"
 
 using namespace sortcell;
 using namespace sortcell::kernel;
+using sortcell::conformance::TempDir;
 
 namespace {
 
 const std::filesystem::path kSource = SORTCELL_SOURCE_DIR;
-
-struct StateDir {
-  StateDir() {
-    std::random_device rd;
-    path = std::filesystem::temp_directory_path() / ("sortcell-session-" + std::to_string(rd()));
-    std::filesystem::create_directories(path);
-  }
-  ~StateDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-  std::filesystem::path path;
-};
 
 SessionReport run_scene(const std::filesystem::path& state, const std::string& world,
                         const std::string& script, const std::string& language = "auto") {
@@ -67,7 +57,7 @@ bool starts_with(const std::string& s, const std::string& prefix) {
 }  // namespace
 
 TEST_CASE("the paper's dialogue sorts three red apples left and two green apples right") {
-  StateDir state;
+  TempDir state{"sortcell-session"};
   auto report = run_scene(state.path, "configs/worlds/paper.yaml",
                           "examples/fruit_sorting/paper_dialogue.txt");
   const auto lines = robot_lines(report);
@@ -91,7 +81,7 @@ TEST_CASE("the paper's dialogue sorts three red apples left and two green apples
 }
 
 TEST_CASE("the paper's dialogue in Chinese") {
-  StateDir state;
+  TempDir state{"sortcell-session"};
   auto report = run_scene(state.path, "configs/worlds/paper.yaml",
                           "examples/fruit_sorting/paper_dialogue_zh.txt");
   INFO(report.to_json());
@@ -104,7 +94,7 @@ TEST_CASE("the paper's dialogue in Chinese") {
 }
 
 TEST_CASE("the three demonstration scenes, one rule base") {
-  StateDir state;
+  TempDir state{"sortcell-session"};
   auto s1 = run_scene(state.path, "examples/fruit_sorting/scene1_world.yaml",
                       "examples/fruit_sorting/scene1_script.txt");
   INFO(s1.to_json());
@@ -137,7 +127,7 @@ TEST_CASE("the three demonstration scenes, one rule base") {
 
 TEST_CASE(
     "an object not on the table gets guidance naming what is there, and the session goes on") {
-  StateDir state;
+  TempDir state{"sortcell-session"};
   auto report = run_scene(state.path, "configs/worlds/paper.yaml",
                           "examples/fruit_sorting/invalid_rules.txt");
   INFO(report.to_json());
@@ -145,4 +135,41 @@ TEST_CASE(
   REQUIRE(lines.size() >= 3);
   CHECK(lines[1].find("apple") != std::string::npos);  // names what is there
   CHECK(placement(report).at("apple/red").at("left") == 3);
+}
+
+TEST_CASE(
+    "a destination out of reach is explained in words, nothing moves there, and the session goes "
+    "on") {
+  TempDir state{"sortcell-session"};
+  // The default cell with its back slot moved far beyond the arm's reach.
+  YAML::Node cfg = YAML::LoadFile((kSource / "configs/fruit_cell.yaml").string());
+  const auto configs = kSource / "configs";
+  for (const char* key : {"camera", "arm", "world"})
+    cfg["cell"][key] = (configs / cfg["cell"][key].as<std::string>()).string();
+  cfg["cell"]["slots"]["back"] = std::vector<double>{-1.60, 0.60, 0.0};
+  cfg["plugins"]["recogniser"]["params"]["models"] = (configs / "models/fruit").string();
+  const auto config = state.path / "far_cell.yaml";
+  std::ofstream(config) << cfg;
+  const auto world = state.path / "world.yaml";
+  std::ofstream(world)
+      << "seed: 1\nobjects: [{name: apple, colour: red, count: 2}]\n"
+         "destinations: [{name: basket, location: left}, {name: box, location: back}]\n";
+  const auto script = state.path / "turns.txt";
+  std::ofstream(script)
+      << "Put all red apples in the back box.\nPlace all red apples in the left basket.\n";
+
+  auto cell = open_session_cell(
+      {.config = config, .state_dir = state.path / "state", .script = script, .world = world});
+  REQUIRE_MESSAGE(cell.ok(), (cell.ok() ? "" : cell.message()));
+  Session session(**cell, {});
+  auto report = session.run();
+  REQUIRE(report.ok());
+  INFO(report->to_json());
+  const auto lines = robot_lines(*report);
+  const bool explained = std::any_of(lines.begin(), lines.end(), [](const std::string& l) {
+    return l.find("back box") != std::string::npos && l.find("out of reach") != std::string::npos;
+  });
+  CHECK(explained);
+  CHECK(placement(*report).at("apple/red").at("left") == 2);
+  CHECK(report->completed);
 }

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "sortcell/conformance/temp_dir.hpp"
 #include "sortcell/plugin.hpp"
 #include "sortcell/plugin_library.hpp"
 
@@ -21,11 +22,8 @@ namespace sortcell::conformance {
 class TestEnvironment {
  public:
   explicit TestEnvironment(const std::string& instance = "under_test") {
-    std::random_device rd;
-    root_ = std::filesystem::temp_directory_path() /
-            ("sortcell-contract-" + std::to_string(rd()) + "-" + std::to_string(rd()));
-    std::filesystem::create_directories(root_ / "state");
-    std::filesystem::create_directories(root_ / "cache");
+    std::filesystem::create_directories(dir_.path / "state");
+    std::filesystem::create_directories(dir_.path / "cache");
     sink_ = std::make_shared<spdlog::sinks::ostream_sink_mt>(log_text_);
     logger_ = std::make_shared<spdlog::logger>(instance, sink_);
     logger_->set_level(spdlog::level::trace);
@@ -35,12 +33,8 @@ class TestEnvironment {
     context_.clock = &clock_;
     context_.cell = &cell_;
     context_.stop_requested = &stop_;
-    context_.state_dir = root_ / "state";
-    context_.cache_dir = root_ / "cache";
-  }
-  ~TestEnvironment() {
-    std::error_code ec;
-    std::filesystem::remove_all(root_, ec);
+    context_.state_dir = dir_.path / "state";
+    context_.cache_dir = dir_.path / "cache";
   }
   TestEnvironment(const TestEnvironment&) = delete;
   TestEnvironment& operator=(const TestEnvironment&) = delete;
@@ -48,11 +42,11 @@ class TestEnvironment {
   Context& context() { return context_; }
   SimulatedClock& clock() { return clock_; }
   CellGeometry& cell() { return cell_; }
-  const std::filesystem::path& root() const { return root_; }
+  const std::filesystem::path& root() const { return dir_.path; }
   std::string log_text() const { return log_text_.str(); }
 
  private:
-  std::filesystem::path root_;
+  TempDir dir_{"sortcell-contract"};
   std::ostringstream log_text_;
   std::shared_ptr<spdlog::sinks::ostream_sink_mt> sink_;
   std::shared_ptr<spdlog::logger> logger_;
