@@ -19,6 +19,9 @@ cell:
   world: worlds/paper.yaml
 plugins:
   scene_source: {plugin: synthetic}
+  # global: chosen by measurement on datasets A-D (docs/recognition.md: 98.6-100 % accurate
+  # at ~40 ms CPU per 7-fruit scene; cshot and fpfh were slower by far and less accurate).
+  # configs/fruit_cell_cshot.yaml keeps the paper's choice.
   recogniser: {plugin: global, params: {models: models/fruit}}
   speech: {plugin: text, params: {echo: true}}
   rule_matcher: {plugin: topic-tree}

@@ -2,6 +2,7 @@
 // then name each cluster by the nearest model view in size, colour and global
 // shape; the pose comes from that view (box centre behind the visible side,
 // rotation in the table frame), refined by ICP where the model is not symmetric.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -18,6 +19,7 @@ namespace {
 
 namespace pp = sortcell::perception;
 using Clock = std::chrono::steady_clock;
+constexpr double kPi = 3.14159265358979323846;
 
 double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
@@ -25,6 +27,7 @@ double ms_since(Clock::time_point t) {
 
 struct Candidate {
   Match match;
+  std::vector<Match> alternatives;  // the nearest views, nearest first (match among them)
   Measurement measurement;
   pp::Indices indices;
 };
@@ -60,6 +63,7 @@ class GlobalRecogniser final : public Recogniser {
         param_double("size_softening", 0.005, 0.0, 0.1,
                      "added to every size before the log ratio (m): thin extents are noisy"),
         param_double("colour_weight", 2.0, 0.0, 100.0, "weight of the colour histogram distance"),
+        param_int("hue_bins", 36, 4, 72, "hue bins of the colour histogram (360 / bins degrees)"),
         param_double("shape_weight", 1.0, 0.0, 100.0, "weight of the shape descriptor distance"),
         param_double("max_match_distance", 2.5, 0.01, 100.0,
                      "embedding distance above which a cluster is unknown"),
@@ -102,6 +106,7 @@ class GlobalRecogniser final : public Recogniser {
     auto kind = parse_descriptor(p.get_string("descriptor"));
     if (!kind) return kind.error();
     measure_.descriptor.kind = *kind;
+    measure_.colour.hue_bins = static_cast<int>(p.get_int("hue_bins"));
     measure_.descriptor.voxel = p.get_double("descriptor_voxel");
     measure_.descriptor.normal_radius = p.get_double("normal_radius");
     EmbeddingWeights weights;
@@ -143,7 +148,8 @@ class GlobalRecogniser final : public Recogniser {
       t = Clock::now();
     };
 
-    const Cloud::Ptr cloud = pp::to_robot_frame(*frame.cloud, frame.camera.T_robot_camera);
+    pp::to_robot_frame(*frame.cloud, frame.camera.T_robot_camera, robot_frame_);
+    const Cloud* cloud = &robot_frame_;
     const Eigen::Vector3d camera = frame.camera.T_robot_camera.translation();
     const pp::Indices area = crop_ ? pp::crop(*cloud, pp::work_area(cell_, 0.05, max_height_))
                                    : pp::finite_points(*cloud);
@@ -207,29 +213,25 @@ class GlobalRecogniser final : public Recogniser {
     c.indices = indices;
     const Cloud::Ptr pts = pp::extract(cloud, indices);
     c.measurement = measure(*pts, table, measure_);
-    const auto nearest = views_.nearest(c.measurement, 1);
-    if (!nearest.empty())
-      c.match = nearest.front();
+    c.alternatives = views_.nearest(c.measurement, 12);
+    if (!c.alternatives.empty())
+      c.match = c.alternatives.front();
     else
       c.match.distance = std::numeric_limits<double>::infinity();
     return c;
   }
 
   // One cluster -> one or more candidates. A cluster that matches no view is tried
-  // as k = 2..max_split touching objects (k-means on the table plane); the smallest
-  // k whose parts all match wins, else it stays one unknown object.
+  // as k = 2..max_split touching objects (k-means in 3D, so that a fruit resting on
+  // another is split off as well as one beside it); the smallest k whose parts all
+  // match wins, else it stays one unknown object.
   std::vector<Candidate> classify(const Cloud& cloud, const pp::Indices& indices,
                                   const TableFrame& table) const {
     Candidate whole = match(cloud, indices, table);
     if (whole.match.distance <= max_distance_ || max_split_ < 2) return {std::move(whole)};
-    std::vector<Eigen::Vector2d> xy;
+    std::vector<Eigen::Vector3d> xy;
     xy.reserve(indices.size());
-    const Eigen::Vector3d up = table.up.normalized();
-    const Eigen::Vector3d a = up.unitOrthogonal(), b = up.cross(a);
-    for (int i : indices) {
-      const Eigen::Vector3d p = cloud[i].getVector3fMap().cast<double>();
-      xy.emplace_back(a.dot(p), b.dot(p));
-    }
+    for (int i : indices) xy.push_back(cloud[i].getVector3fMap().cast<double>());
     for (int k = 2; k <= max_split_; ++k) {
       if (static_cast<int>(indices.size()) < k * cluster_.min_size) break;
       const std::vector<int> label = kmeans(xy, k);
@@ -255,8 +257,8 @@ class GlobalRecogniser final : public Recogniser {
   }
 
   // Deterministic k-means: farthest-point seeds, ten Lloyd rounds.
-  static std::vector<int> kmeans(const std::vector<Eigen::Vector2d>& xy, int k) {
-    std::vector<Eigen::Vector2d> centres{xy.front()};
+  static std::vector<int> kmeans(const std::vector<Eigen::Vector3d>& xy, int k) {
+    std::vector<Eigen::Vector3d> centres{xy.front()};
     while (static_cast<int>(centres.size()) < k) {
       double best = -1;
       std::size_t arg = 0;
@@ -276,7 +278,7 @@ class GlobalRecogniser final : public Recogniser {
           if (d < best) best = d, label[i] = c;
         }
       }
-      std::vector<Eigen::Vector2d> sum(static_cast<std::size_t>(k), Eigen::Vector2d::Zero());
+      std::vector<Eigen::Vector3d> sum(static_cast<std::size_t>(k), Eigen::Vector3d::Zero());
       std::vector<int> n(static_cast<std::size_t>(k), 0);
       for (std::size_t i = 0; i < xy.size(); ++i) sum[label[i]] += xy[i], ++n[label[i]];
       for (int c = 0; c < k; ++c)
@@ -302,6 +304,13 @@ class GlobalRecogniser final : public Recogniser {
     if (!c.match.view || c.match.distance > max_distance_) return unknown();
     const View& v = *c.match.view;
     const auto& model = views_.model(v.model);
+    if (log().should_log(spdlog::level::trace)) {
+      std::string others;
+      for (const auto& alt : c.alternatives)
+        others += fmt::format(" {}@{:.2f}x{:.3f}", views_.model(alt.view->model).id,
+                              alt.view->scale, alt.distance);
+      log().trace("nearest views:{}", others);
+    }
     log().debug(
         "cluster of {} points: height {:.3f} major {:.3f} minor {:.3f} -> {} view "
         "height {:.3f} major {:.3f} minor {:.3f} scale {:.2f}, distance {:.3f}",
@@ -325,11 +334,45 @@ class GlobalRecogniser final : public Recogniser {
 
     const bool refine = icp_mode_ == "all" || (icp_mode_ == "asymmetric" && !model.symmetric);
     if (refine) {
-      double inliers = 0;
-      pose = refine_pose(cloud, c.indices, v.model, pose, s, model.symmetric, inliers);
+      // A nearly flat view (a banana from above) looks the same turned half a turn
+      // about the vertical, but puts the box centre on the wrong side: try both, and
+      // the model's other near views, and keep the best fit after ICP.
+      std::vector<Eigen::Isometry3d> starts{pose};
+      if (!model.symmetric) {
+        const Eigen::Vector3d centre = pose * (s * model.box_centre);
+        Eigen::Isometry3d turned = Eigen::Isometry3d::Identity();
+        turned.linear() = Eigen::AngleAxisd(kPi, table.up.normalized()).toRotationMatrix();
+        turned.translation() = centre - turned.linear() * centre;
+        starts.push_back(turned * pose);
+        for (const Match& alt : c.alternatives) {
+          if (starts.size() >= 4) break;
+          if (alt.view->model != v.model) continue;
+          Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+          p.linear() = m.axes * alt.view->R_frame_model;
+          const bool seen = std::any_of(starts.begin(), starts.end(), [&](const auto& q) {
+            return Eigen::AngleAxisd(q.linear().transpose() * p.linear()).angle() < 0.35;
+          });
+          if (seen) continue;
+          p.translation() = centre - p.linear() * (s * model.box_centre);
+          starts.push_back(p);
+        }
+      }
+      // Screen the starts with a short ICP on few points, then refine the best fully.
+      IcpResult best;
+      if (starts.size() > 1) {
+        double best_cost = std::numeric_limits<double>::infinity();
+        for (const auto& start : starts) {
+          IcpResult r;
+          const Eigen::Isometry3d screened =
+              refine_pose(cloud, c.indices, v.model, start, s, model.symmetric, 100, 5, r);
+          if (r.cost < best_cost) best_cost = r.cost, pose = screened;
+        }
+      }
+      pose = refine_pose(cloud, c.indices, v.model, pose, s, model.symmetric, 200, icp_.iterations,
+                         best);
       // Verification: the model must explain most of the cluster once aligned.
-      o.extra["icp_inliers"] = std::to_string(inliers);
-      if (inliers < icp_min_inliers_) return unknown();
+      o.extra["icp_inliers"] = std::to_string(best.inlier_fraction);
+      if (best.inlier_fraction < icp_min_inliers_) return unknown();
     }
 
     o.category = model.category;
@@ -349,20 +392,20 @@ class GlobalRecogniser final : public Recogniser {
   // models keep their rotation (about their axis it is not observable).
   Eigen::Isometry3d refine_pose(const Cloud& cloud, const pp::Indices& indices, int model,
                                 const Eigen::Isometry3d& pose, double s, bool symmetric,
-                                double& inliers) const {
+                                std::size_t points, int iterations, IcpResult& r) const {
     const Eigen::Isometry3d inv = pose.inverse();
     Cloud source;
-    const std::size_t step = std::max<std::size_t>(1, indices.size() / 400);
+    const std::size_t step = std::max<std::size_t>(1, indices.size() / points);
     for (std::size_t i = 0; i < indices.size(); i += step) {
       auto p = cloud[indices[i]];
       p.getVector3fMap() = ((inv * p.getVector3fMap().cast<double>()) / s).cast<float>();
       source.push_back(p);
     }
     IcpOptions options = icp_;
+    options.iterations = iterations;
     options.max_distance = icp_.max_distance / s;
     options.rotate = !symmetric;
-    const IcpResult r = views_.aligner(model).align(source, options);
-    inliers = r.inlier_fraction;
+    r = views_.aligner(model).align(source, options);
     if (r.inlier_fraction < 0.5) return pose;
     // p_robot = pose * (s * q_init), q_model = D * q_init  =>  pose' = pose * S * D^-1 * S^-1.
     const Eigen::Isometry3d d = r.transform.inverse();
@@ -372,6 +415,7 @@ class GlobalRecogniser final : public Recogniser {
     return out;
   }
 
+  Cloud robot_frame_;  // the frame in the robot frame, kept so its storage is reused
   pp::PlaneOptions plane_;
   pp::ClusterOptions cluster_;
   MeasureOptions measure_;

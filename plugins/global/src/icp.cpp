@@ -40,7 +40,7 @@ IcpResult ModelAligner::align(const Cloud& source, const IcpOptions& options) co
     const double max2 = reach * reach * options.max_distance * options.max_distance;
     Eigen::Matrix3Xd a(3, src.size()), b(3, src.size());
     int n = 0;
-    double sum2 = 0;
+    double sum2 = 0, sum = 0;
     for (const auto& s : src) {
       const Eigen::Vector3d q = T * s;
       pcl::PointXYZRGBA query;
@@ -49,10 +49,12 @@ IcpResult ModelAligner::align(const Cloud& source, const IcpOptions& options) co
       a.col(n) = q;
       b.col(n) = (*impl_->model)[nn[0]].getVector3fMap().cast<double>();
       sum2 += d2[0];
+      sum += std::sqrt(d2[0]);
       ++n;
     }
     result.inlier_fraction = static_cast<double>(n) / src.size();
     result.rms = n ? std::sqrt(sum2 / n) : 0.0;
+    result.cost = (sum + std::sqrt(max2) * static_cast<double>(src.size() - n)) / src.size();
     if (n < 3) break;
     Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
     if (options.rotate) {
@@ -60,6 +62,7 @@ IcpResult ModelAligner::align(const Cloud& source, const IcpOptions& options) co
     } else {
       step.translation() = (b.leftCols(n) - a.leftCols(n)).rowwise().mean();
     }
+    if (!step.matrix().allFinite()) break;  // degenerate correspondences: keep the last pose
     T = step * T;
     if (reach == 1.0 && step.translation().norm() < 1e-5 &&
         Eigen::AngleAxisd(step.rotation()).angle() < 1e-4)

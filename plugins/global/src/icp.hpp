@@ -19,6 +19,9 @@ struct IcpResult {
   Eigen::Isometry3d transform = Eigen::Isometry3d::Identity();  // source -> model
   double rms = 0.0;                                             // of the inlier correspondences (m)
   double inlier_fraction = 0.0;
+  // Truncated mean distance: inlier distances, max_distance for each outlier (m).
+  // Compares hypotheses: lower is a better fit of the whole source.
+  double cost = 0.0;
 };
 
 class ModelAligner {

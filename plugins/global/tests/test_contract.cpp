@@ -116,3 +116,37 @@ TEST_CASE("a second start reads the model views from the cache") {
   configured<sortcell::Recogniser>(*lib, env, GlobalTraits::recognition_params());
   CHECK(env.log_text().find("(cache)") != std::string::npos);
 }
+
+TEST_CASE("two touching objects in one cluster are reported as two") {
+  using namespace sortcell;
+  using namespace sortcell::conformance;
+  auto lib = open_library(GlobalTraits::library());
+  TestEnvironment env;
+  auto r = configured<Recogniser>(*lib, env, GlobalTraits::recognition_params());
+  // Two balls of 8 cm touching side by side, seen across the gap and along it.
+  for (double angle : {0.0, 1.2}) {
+    CAPTURE(angle);
+    const Eigen::Vector3d centre(0.55, 0.0, 0.0);
+    const Eigen::Vector3d half(0.04 * std::cos(angle), 0.04 * std::sin(angle), 0.0);
+    Cloud both;
+    for (const Eigen::Vector3d& at :
+         {Eigen::Vector3d(centre - half), Eigen::Vector3d(centre + half)})
+      for (auto p : *ellipsoid(0.04, 0.04, 0.036, 200, 30, 30)) {
+        p.getVector3fMap() += at.cast<float>();
+        both.push_back(p);
+      }
+    auto result =
+        r->recognise(make_frame(render_frame(&both, Eigen::Isometry3d::Identity(), true), "two"));
+    REQUIRE(result.ok());
+    const auto objects = named(*result);
+    REQUIRE(objects.size() == 2);
+    for (const auto& o : objects) {
+      CHECK(o.name == "apple");
+      const Eigen::Vector3d box(0, 0, 0.036);  // the ball's box centre above its bottom
+      const double d = std::min((o.pose.translation() - (centre - half + box)).norm(),
+                                (o.pose.translation() - (centre + half + box)).norm());
+      INFO("found at " << o.pose.translation().transpose());
+      CHECK(d < 0.02);
+    }
+  }
+}
