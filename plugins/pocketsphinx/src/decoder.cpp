@@ -2,24 +2,74 @@
 
 #include <pocketsphinx.h>
 
+#include <cctype>
 #include <fstream>
+#include <iterator>
+#include <set>
 #include <sstream>
+#include <utility>
 
 namespace sortcell::speech {
 namespace {
 constexpr const char* kGrammarSearch = "grammar";
-constexpr const char* kPhoneSearch = "phones";
-// The CMU phone set of the en-us model: each becomes a one-phone word of the
-// free phone loop that rejection compares the grammar path against.
-constexpr const char* kPhones[] = {"AA", "AE", "AH", "AO", "AW", "AY", "B",  "CH", "D",  "DH",
-                                   "EH", "ER", "EY", "F",  "G",  "HH", "IH", "IY", "JH", "K",
-                                   "L",  "M",  "N",  "NG", "OW", "OY", "P",  "R",  "S",  "SH",
-                                   "T",  "TH", "UH", "UW", "V",  "W",  "Y",  "Z",  "ZH", "SIL"};
+constexpr const char* kLoopSearch = "loop";
+// Frequent English words (function words, common verbs and nouns). With the
+// grammar's own words they form the free word loop that rejection compares
+// the grammar path against: speech outside the grammar finds better words here.
+constexpr const char* kFillerWords[] = {
+    "a",       "about",  "after",   "again",   "air",       "also",      "am",     "and",
+    "any",     "are",    "as",      "ask",     "at",        "away",      "back",   "be",
+    "because", "been",   "before",  "being",   "best",      "better",    "but",    "by",
+    "call",    "came",   "can",     "car",     "city",      "come",      "could",  "day",
+    "did",     "do",     "does",    "done",    "down",      "each",      "even",   "ever",
+    "eye",     "face",   "fact",    "far",     "feel",      "few",       "find",   "first",
+    "for",     "friend", "from",    "gave",    "get",       "give",      "go",     "going",
+    "good",    "got",    "great",   "had",     "has",       "have",      "he",     "head",
+    "hear",    "help",   "her",     "here",    "high",      "him",       "his",    "home",
+    "house",   "how",    "i",       "if",      "in",        "into",      "is",     "it",
+    "its",     "just",   "keep",    "kind",    "know",      "last",      "late",   "leave",
+    "let",     "life",   "like",    "line",    "little",    "long",      "look",   "made",
+    "make",    "man",    "many",    "may",     "me",        "mean",      "men",    "might",
+    "money",   "more",   "most",    "mother",  "much",      "must",      "my",     "name",
+    "need",    "never",  "new",     "next",    "night",     "no",        "not",    "nothing",
+    "now",     "number", "of",      "off",     "often",     "oh",        "old",    "on",
+    "once",    "only",   "or",      "other",   "our",       "out",       "over",   "own",
+    "people",  "phone",  "place",   "point",   "problem",   "read",      "really", "room",
+    "said",    "same",   "saw",     "say",     "school",    "see",       "seem",   "she",
+    "should",  "show",   "so",      "some",    "something", "soon",      "still",  "such",
+    "sure",    "take",   "talk",    "tell",    "than",      "thank",     "that",   "the",
+    "their",   "them",   "then",    "there",   "these",     "they",      "thing",  "think",
+    "this",    "those",  "thought", "through", "time",      "to",        "today",  "told",
+    "too",     "train",  "try",     "turn",    "under",     "until",     "up",     "us",
+    "use",     "very",   "walk",    "want",    "was",       "water",     "way",    "we",
+    "week",    "well",   "went",    "were",    "what",      "when",      "where",  "which",
+    "while",   "who",    "why",     "will",    "with",      "woman",     "word",   "work",
+    "world",   "would",  "write",   "year",    "yes",       "yesterday", "yet",    "you",
+    "young",   "your"};
 
-std::string phone_word(const char* phone) {
-  std::string w = "phn_";
-  for (const char* c = phone; *c; ++c) w.push_back(char(std::tolower(static_cast<unsigned char>(*c))));
-  return w;
+// The words of a JSGF grammar: lower-case tokens of its rule bodies, without
+// rule names, weights, tags and comments.
+std::set<std::string> grammar_words(const std::string& jsgf) {
+  std::set<std::string> words;
+  std::istringstream lines(jsgf);
+  for (std::string line; std::getline(lines, line);) {
+    const auto eq = line.find('=');
+    if (eq == std::string::npos) continue;
+    std::string body = line.substr(eq + 1), word;
+    bool skip = false;  // inside <rule>, /weight/ or {tag}
+    for (char c : body + " ") {
+      if (c == '<' || c == '{' || (c == '/' && !skip)) {
+        skip = true;
+      } else if (c == '>' || c == '}' || c == '/') {
+        skip = false;
+      } else if (!skip && (std::isalpha(static_cast<unsigned char>(c)) || c == '\'')) {
+        word.push_back(char(std::tolower(static_cast<unsigned char>(c))));
+        continue;
+      }
+      if (!word.empty()) words.insert(std::exchange(word, std::string()));
+    }
+  }
+  return words;
 }
 
 std::string number(double v) {
@@ -57,8 +107,8 @@ Result<std::vector<Pronunciation>> read_dictionary(const std::filesystem::path& 
 }
 
 Result<std::unique_ptr<Decoder>> Decoder::create(const DecoderOptions& o) {
-  for (const auto& [what, path] : {std::pair{"acoustic model", o.model_dir},
-                                   std::pair{"dictionary", o.dictionary}})
+  for (const auto& [what, path] :
+       {std::pair{"acoustic model", o.model_dir}, std::pair{"dictionary", o.dictionary}})
     if (!std::filesystem::exists(path))
       return make_error(std::string(what) + " not found: " + path.string() +
                         " (Debian package pocketsphinx-en-us)");
@@ -75,10 +125,10 @@ Result<std::unique_ptr<Decoder>> Decoder::create(const DecoderOptions& o) {
   const std::string beam = number(o.beam), wbeam = number(o.word_beam),
                     lw = number(o.language_weight);
   // Our own VAD cuts utterances: the decoder must see every frame it is given.
-  d->config_ = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(),
-                           "-beam", beam.c_str(), "-wbeam", wbeam.c_str(), "-lw", lw.c_str(),
-                           "-remove_silence", "no", "-bestpath", "yes", "-logfn", "/dev/null",
-                           nullptr);
+  d->config_ =
+      cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(), "-beam",
+                  beam.c_str(), "-wbeam", wbeam.c_str(), "-lw", lw.c_str(), "-remove_silence", "no",
+                  "-bestpath", "yes", "-logfn", "/dev/null", nullptr);
   if (!d->config_) return make_error("PocketSphinx refused its configuration");
   d->ps_ = ps_init(d->config_);
   if (!d->ps_) return make_error("PocketSphinx could not load the model in " + hmm);
@@ -89,31 +139,12 @@ Result<std::unique_ptr<Decoder>> Decoder::create(const DecoderOptions& o) {
                         extra[i].word + "' (" + extra[i].phones +
                         "): unknown phone for this acoustic model?");
   }
-  // The phone loop runs in a decoder of its own with narrow beams: the best
-  // free phone sequence is found quickly, and it is only a reference score.
-  d->loop_config_ = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict",
-                                dict.c_str(), "-beam", "1e-20", "-pbeam", "1e-20", "-wbeam",
-                                "1e-10", "-remove_silence", "no", "-logfn", "/dev/null", nullptr);
-  d->loop_ = d->loop_config_ ? ps_init(d->loop_config_) : nullptr;
-  if (!d->loop_) return make_error("PocketSphinx could not start the phone loop decoder");
-  std::string loop = "#JSGF V1.0;\ngrammar phones;\npublic <loop> = <phone>+;\n<phone> = ";
-  for (const char* phone : kPhones) {
-    const std::string word = phone_word(phone);
-    if (ps_add_word(d->loop_, word.c_str(), phone, FALSE) < 0)
-      return make_error(std::string("the acoustic model has no phone ") + phone);
-    loop += word + (phone == kPhones[std::size(kPhones) - 1] ? ";\n" : " | ");
-  }
-  if (ps_set_jsgf_string(d->loop_, kPhoneSearch, loop.c_str()) < 0 ||
-      ps_set_search(d->loop_, kPhoneSearch) < 0)
-    return make_error("PocketSphinx refused the phone loop");
   return d;
 }
 
 Decoder::~Decoder() {
   if (ps_) ps_free(ps_);
   if (config_) cmd_ln_free_r(config_);
-  if (loop_) ps_free(loop_);
-  if (loop_config_) cmd_ln_free_r(loop_config_);
 }
 
 bool Decoder::knows(const std::string& word) const {
@@ -124,12 +155,25 @@ bool Decoder::knows(const std::string& word) const {
 }
 
 Status Decoder::set_grammar(const std::string& jsgf) {
-  if (ps_set_jsgf_string(ps_, kGrammarSearch, jsgf.c_str()) < 0) {
-    has_grammar_ = false;
-    return make_error("PocketSphinx refused the grammar (a word without pronunciation, or a "
-                      "JSGF syntax error)");
+  has_grammar_ = false;
+  if (ps_set_jsgf_string(ps_, kGrammarSearch, jsgf.c_str()) < 0)
+    return make_error(
+        "PocketSphinx refused the grammar (a word without pronunciation, or a "
+        "JSGF syntax error)");
+  // The reference: any sequence of the grammar's words and frequent English words.
+  std::set<std::string> words = grammar_words(jsgf);
+  words.insert(std::begin(kFillerWords), std::end(kFillerWords));
+  std::string loop = "#JSGF V1.0;\ngrammar loop;\npublic <loop> = <word>+;\n<word> = ";
+  bool first = true;
+  for (const auto& w : words) {
+    if (!knows(w)) continue;
+    loop += (first ? "" : " | ") + w;
+    first = false;
   }
-  has_grammar_ = ps_set_search(ps_, kGrammarSearch) >= 0;
+  loop += ";\n";
+  if (ps_set_jsgf_string(ps_, kLoopSearch, loop.c_str()) < 0)
+    return make_error("PocketSphinx refused the word loop of the grammar's words");
+  has_grammar_ = true;
   return {};
 }
 
@@ -178,13 +222,15 @@ Result<double> Decoder::run(ps_decoder_s* ps, const std::vector<std::int16_t>& s
 Result<Hypothesis> Decoder::decode(const std::vector<std::int16_t>& samples) {
   if (!has_grammar_) return make_error("no grammar set");
   Hypothesis h;
+  if (ps_set_search(ps_, kGrammarSearch) < 0) return make_error("grammar search lost");
   auto g = run(ps_, samples, &h);
   if (!g) return g.error();
   h.grammar_ascr = *g;
   if (h.text.empty()) return h;
-  auto p = run(loop_, samples, nullptr);
-  if (!p) return p.error();
-  h.phone_ascr = *p;
+  if (ps_set_search(ps_, kLoopSearch) < 0) return make_error("word loop search lost");
+  auto loop = run(ps_, samples, nullptr);
+  if (!loop) return loop.error();
+  h.loop_ascr = *loop;
   return h;
 }
 

@@ -1,6 +1,6 @@
-// A PocketSphinx (0.8/5prealpha API) decoder with a grammar search and a
-// phone-loop search over the same audio: the grammar gives the words, the
-// ratio of the two acoustic scores says whether the words fit the sound.
+// A PocketSphinx (0.8/5prealpha API) decoder with a grammar search and a free
+// word-loop search over the same audio: the grammar gives the words, the
+// difference of the two acoustic scores says whether the grammar fits the sound.
 #pragma once
 
 #include <cstdint>
@@ -17,23 +17,25 @@ struct cmd_ln_s;
 namespace sortcell::speech {
 
 struct DecoderOptions {
-  std::filesystem::path model_dir;   // acoustic model (…/en-us/en-us)
-  std::filesystem::path dictionary;  // cmudict-en-us.dict
+  std::filesystem::path model_dir;         // acoustic model (…/en-us/en-us)
+  std::filesystem::path dictionary;        // cmudict-en-us.dict
   std::filesystem::path extra_dictionary;  // project pronunciations, may be empty
-  double beam = 1e-48;               // the library's defaults
+  double beam = 1e-48;                     // the library's defaults
   double word_beam = 7e-29;
   double language_weight = 6.5;
   int nbest = 10;
 };
 
 struct Hypothesis {
-  std::string text;                  // best grammar path, empty when none
-  std::vector<std::string> nbest;    // distinct alternatives, best first (text first)
-  int frames = 0;                    // 10 ms frames decoded
-  double grammar_ascr = 0.0;         // acoustic score per frame of the grammar path (log)
-  double phone_ascr = 0.0;           // the same for the free phone loop
-  // How much worse the words fit than free phones, per frame (>= 0, in log units).
-  double gap() const { return phone_ascr - grammar_ascr; }
+  std::string text;                // best grammar path, empty when none
+  std::vector<std::string> nbest;  // distinct alternatives, best first (text first)
+  int frames = 0;                  // 10 ms frames decoded
+  double grammar_ascr = 0.0;       // acoustic score per frame of the grammar path (log)
+  double loop_ascr = 0.0;          // the same for the free word loop
+  // How much worse the grammar's path fits than any sequence of words, per frame
+  // (natural log). Both are word models, so a voice that fits the acoustic model
+  // badly lowers both alike; speech outside the grammar raises the gap.
+  double gap() const { return loop_ascr - grammar_ascr; }
 };
 
 class Decoder {
@@ -45,20 +47,18 @@ class Decoder {
 
   // True when the dictionary knows a pronunciation of `word`.
   bool knows(const std::string& word) const;
-  // Replaces the grammar (JSGF text). The message names the problem when it is refused.
+  // Replaces the grammar (JSGF text) and the word loop of its words. The message
+  // names the problem when it is refused.
   Status set_grammar(const std::string& jsgf);
-  // Decodes one utterance of 16 kHz samples with the grammar, then the phone loop.
+  // Decodes one utterance of 16 kHz samples with the grammar, then the word loop.
   Result<Hypothesis> decode(const std::vector<std::int16_t>& samples);
 
  private:
   Decoder() = default;
-  Result<double> run(ps_decoder_s* ps, const std::vector<std::int16_t>& samples,
-                     Hypothesis* words);
+  Result<double> run(ps_decoder_s* ps, const std::vector<std::int16_t>& samples, Hypothesis* words);
 
-  ps_decoder_s* ps_ = nullptr;  // the grammar
+  ps_decoder_s* ps_ = nullptr;  // two searches: the grammar and the word loop
   cmd_ln_s* config_ = nullptr;
-  ps_decoder_s* loop_ = nullptr;  // the free phone loop
-  cmd_ln_s* loop_config_ = nullptr;
   DecoderOptions options_;
   bool has_grammar_ = false;
 };

@@ -29,9 +29,8 @@ class Builder {
     bool any = false;
     while (words >> w) {
       any = true;
-      const bool safe = std::all_of(w.begin(), w.end(), [](unsigned char c) {
-        return (c >= 'a' && c <= 'z') || c == '\'';
-      });
+      const bool safe = std::all_of(
+          w.begin(), w.end(), [](unsigned char c) { return (c >= 'a' && c <= 'z') || c == '\''; });
       if (!safe || !knows_(w)) {
         if (seen_skips_.insert(phrase).second) skipped_->push_back(phrase);
         return false;
@@ -121,9 +120,10 @@ Grammar build_grammar(const Lexicon& lexicon, const Vocabulary& scene,
   // Object and destination in either order, the verb may be left out of an answer.
   j << "<sort> = <verb> <object> [<destination>] | <verb> <destination> <object>"
        " | <object> <destination>;\n";
-  j << "<object> = [<quantity>] [the] [<number>] [<adjectives>] <name> [<where>];\n";
+  // No "on the table" after the object: rare in commands, and its surface nouns
+  // (lid, lamp, led ...) took the place of "left" in spoken commands.
+  j << "<object> = [<quantity>] [the] [<number>] [<adjectives>] <name>;\n";
   j << "<adjectives> = <size> [<colour>] | <colour> [<size>];\n";
-  j << "<where> = <dest_marker> the <surface>;\n";
   // "in the left basket", "in the basket on the left", "on the left hand side", "to the left".
   j << "<destination> = <dest_marker> [the] <place>;\n";
   j << "<place> = <location> [<locality>] [<container>]"
@@ -138,7 +138,6 @@ Grammar build_grammar(const Lexicon& lexicon, const Vocabulary& scene,
   j << rule("container", containers);
   j << rule("location", locations);
   j << rule("locality", words(WordClass::LocalityNoun));
-  j << rule("surface", words(WordClass::Surface));
   std::vector<Alt> quantities = words(WordClass::Quantity);
   j << rule("quantity", quantities);
   j << rule("number", words(WordClass::Number));

@@ -1,12 +1,12 @@
 // SpeechIO `pocketsphinx`: commands recognised by PocketSphinx with a grammar
 // generated from the lexicon and the scene; speech out with espeak-ng.
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
 #include <optional>
-
-#include <spdlog/spdlog.h>
 
 #include "audio.hpp"
 #include "decoder.hpp"
@@ -47,11 +47,10 @@ class PocketSphinxSpeech final : public SpeechIO {
                    "folder of the understanding's lexicons (default: the project's)"),
         param_double("scene_weight", 3.0, 1.0, 100.0,
                      "grammar weight of the scene's own words against other words"),
-        param_double("reject_gap", 1.5, 0.0, 20.0,
-                     "reject when the grammar path is this much worse per frame than free "
-                     "phones (natural log)"),
-        param_double("gap_scale", 0.25, 0.01, 10.0,
-                     "softness of the confidence around reject_gap"),
+        param_double("reject_gap", 0.4, -5.0, 20.0,
+                     "reject when the grammar path is this much worse per frame than a free "
+                     "loop of words (natural log)"),
+        param_double("gap_scale", 0.1, 0.01, 10.0, "softness of the confidence around reject_gap"),
         param_double("beam", 1e-48, 1e-100, 1e-10, "decoder beam"),
         param_double("word_beam", 7e-29, 1e-100, 1e-10, "decoder word beam"),
         param_double("language_weight", 6.5, 0.5, 30.0, "weight of grammar probabilities"),
@@ -61,8 +60,7 @@ class PocketSphinxSpeech final : public SpeechIO {
         param_double("vad_threshold_db", 10.0, 2.0, 40.0, "speech: dB above the noise floor"),
         param_double("vad_min_level_db", -55.0, -90.0, 0.0, "speech: at least this loud (dBFS)"),
         param_double("end_silence", 0.6, 0.1, 5.0, "seconds of quiet that end an utterance"),
-        param_string("speak_to", "device", "where say() goes: device or wav",
-                     {"device", "wav"}),
+        param_string("speak_to", "device", "where say() goes: device or wav", {"device", "wav"}),
         param_path("wav_out", std::string(),
                    "speak_to wav: a .wav file (rewritten by each say) or a folder of "
                    "numbered say_NNNN.wav"),
@@ -92,8 +90,9 @@ class PocketSphinxSpeech final : public SpeechIO {
     if (!decoder) return decoder.error();
     decoder_ = std::move(*decoder);
 
-    const auto lexicon_dir =
-        !p.get_string("lexicon").empty() ? p.get_path("lexicon") : understanding::default_lexicon_dir();
+    const auto lexicon_dir = !p.get_string("lexicon").empty()
+                                 ? p.get_path("lexicon")
+                                 : understanding::default_lexicon_dir();
     auto understanding = understanding::Understanding::load(lexicon_dir);
     if (!understanding) return understanding.error();
     understanding_ = std::move(*understanding);
@@ -194,8 +193,10 @@ class PocketSphinxSpeech final : public SpeechIO {
     for (const auto& phrase : grammar.skipped)
       log().debug("grammar: '{}' left out (no pronunciation)", phrase);
     if (!grammar.skipped.empty())
-      log().info("grammar: {} lexicon phrases have no pronunciation (add them to the extra "
-                 "dictionary)", grammar.skipped.size());
+      log().info(
+          "grammar: {} lexicon phrases have no pronunciation (add them to the extra "
+          "dictionary)",
+          grammar.skipped.size());
     return decoder_->set_grammar(grammar.jsgf);
   }
 
@@ -264,21 +265,21 @@ class PocketSphinxSpeech final : public SpeechIO {
       log().debug("no grammar path through {:.2f} s of speech", samples.size() / 16000.0);
       return u;
     }
-    // Confidence from how much worse the grammar fits the sound than free phones.
+    // Confidence from how much worse the grammar fits the sound than free words.
     const double gap = h->gap();
     u.confidence = 1.0 / (1.0 + std::exp((gap - reject_gap_) / gap_scale_));
     // The first hypothesis the parser makes sense of (the grammar allows fragments).
-    std::string best = h->text;
+    std::optional<std::string> best;
     for (const auto& alt : h->nbest)
       if (understanding_.understand(alt, "en").intent != Intent::Unknown) {
         best = alt;
         break;
       }
-    log().debug("heard '{}' (best path '{}'), gap {:.3f}/frame, confidence {:.2f}", best,
-                h->text, gap, u.confidence);
-    if (gap > reject_gap_) return u;
+    log().debug("heard '{}' (best path '{}'), gap {:.3f}/frame, confidence {:.2f}",
+                best.value_or("?"), h->text, gap, u.confidence);
+    if (gap > reject_gap_ || !best) return u;
     u.status = Utterance::Status::Heard;
-    u.text = best;
+    u.text = *best;
     return u;
   }
 
@@ -287,7 +288,7 @@ class PocketSphinxSpeech final : public SpeechIO {
   speech::GrammarOptions grammar_options_;
   speech::VadOptions vad_;
   Vocabulary vocabulary_;
-  double reject_gap_ = 1.5, gap_scale_ = 0.25, timeout_ = 8.0;
+  double reject_gap_ = 0.4, gap_scale_ = 0.1, timeout_ = 8.0;
   std::string speak_to_ = "device";
   std::filesystem::path wav_out_;
   speech::VoiceSettings voice_en_, voice_zh_;

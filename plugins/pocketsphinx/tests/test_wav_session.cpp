@@ -1,0 +1,82 @@
+// The paper's dialogue spoken: espeak-ng WAVs of the user's three turns,
+// generated here, named by a `wav:` script and decoded by the pocketsphinx
+// SpeechIO of configs/fruit_cell_speech.yaml, closed loop on the simulator.
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
+#include <fstream>
+#include <map>
+#include <random>
+
+#include "audio.hpp"
+#include "sortcell/kernel/cell.hpp"
+#include "sortcell/kernel/session.hpp"
+#include "voice.hpp"
+
+using namespace sortcell;
+
+namespace {
+
+const std::filesystem::path kSource = SORTCELL_SOURCE_DIR;
+
+struct TempDir {
+  TempDir() {
+    std::random_device rd;
+    path =
+        std::filesystem::temp_directory_path() / ("sortcell-wav-session-" + std::to_string(rd()));
+    std::filesystem::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  std::filesystem::path path;
+};
+
+}  // namespace
+
+TEST_CASE("the paper's dialogue from espeak-ng WAVs sorts three red apples left, two green right") {
+  TempDir dir;
+  const std::vector<std::string> turns = {"sort fruit", "place all red apples in the left basket",
+                                          "put all green apples in the right basket"};
+  {
+    std::ofstream script(dir.path / "dialogue.txt");
+    for (std::size_t i = 0; i < turns.size(); ++i) {
+      auto audio = speech::synthesise(turns[i], speech::VoiceSettings{"en-us", 150, 50});
+      REQUIRE_MESSAGE(audio.ok(), (audio.ok() ? "" : audio.message()));
+      const std::string name = "turn" + std::to_string(i + 1) + ".wav";
+      REQUIRE(speech::write_wav(dir.path / name, *audio).ok());
+      script << "wav: " << name << '\n';
+    }
+  }
+  auto config = kernel::load_cell_config(kSource / "configs/fruit_cell_speech.yaml");
+  REQUIRE_MESSAGE(config.ok(), (config.ok() ? "" : config.message()));
+  kernel::CellOptions options;
+  options.state_dir = dir.path / "state";
+  YAML::Node speech;
+  speech["script"] = (dir.path / "dialogue.txt").string();
+  speech["speak_to"] = "wav";  // no audio device here
+  speech["wav_out"] = (dir.path / "said").string();
+  options.param_overrides["speech"] = speech;
+  auto cell = kernel::Cell::open(*config, options);
+  REQUIRE_MESSAGE(cell.ok(), (cell.ok() ? "" : cell.message()));
+  REQUIRE(kernel::Session::reset_world(**cell, kSource / "configs/worlds/paper.yaml").ok());
+  kernel::Session session(**cell, kernel::SessionOptions{});
+  auto report = session.run();
+  REQUIRE_MESSAGE(report.ok(), (report.ok() ? "" : report.message()));
+  INFO(report->to_json());
+
+  std::map<std::string, std::map<std::string, int>> where;
+  for (const auto& o : report->objects) ++where[o.name + "/" + o.colour][o.final_place];
+  CHECK(where["apple/red"]["left"] == 3);
+  CHECK(where["apple/green"]["right"] == 2);
+  CHECK(report->completed);
+  // Both rules were heard; "sort fruit" may come back as "not understood"
+  // (a short espeak-ng utterance, docs/speech.md), which the session answers.
+  int heard = 0;
+  for (const auto& t : report->transcript) heard += t.speaker == "user";
+  CHECK(heard >= 2);
+  CHECK(report->rules_json.size() == 2);
+  // The robot's words were spoken to WAV files.
+  CHECK(std::filesystem::exists(dir.path / "said" / "say_0001.wav"));
+}
