@@ -12,6 +12,7 @@ PACKAGES=(
   libpocketsphinx-dev libsphinxbase-dev pocketsphinx-en-us
   libespeak-ng-dev espeak-ng can-utils
   libpulse-dev flite
+  libopencv-dev
   clang-14 libfuzzer-14-dev
   python3-numpy python3-matplotlib python3-yaml python3-open3d
 )

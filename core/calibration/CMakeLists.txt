@@ -17,9 +17,20 @@ install(TARGETS sortcell_calibration LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 if(SORTCELL_BUILD_TESTS)
-  add_executable(test_calibration tests/test_checkerboard.cpp)
-  target_link_libraries(test_calibration PRIVATE sortcell_calibration sortcell_render doctest::doctest)
+  add_executable(test_calibration tests/test_checkerboard.cpp tests/test_model_from_views.cpp)
+  target_link_libraries(test_calibration PRIVATE sortcell_calibration sortcell_render sortcell_scene
+                                                 doctest::doctest)
   sortcell_target_defaults(test_calibration)
-  add_test(NAME calibration.unit COMMAND test_calibration)
+  add_test(NAME calibration.unit COMMAND test_calibration "--test-case-exclude=model from views*")
   set_tests_properties(calibration.unit PROPERTIES LABELS unit)
+  # Renders 16 views and builds two models: seconds.
+  add_test(NAME calibration.model_from_views COMMAND test_calibration "--test-case=model from views*")
+  set_tests_properties(calibration.model_from_views PROPERTIES LABELS "unit;slow")
+endif()
+
+# The command (core/cli) on rendered frames; the sortcell target is defined after this folder.
+if(SORTCELL_BUILD_TESTS)
+  add_test(NAME calibration.cli
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/calibrate_cli.sh $<TARGET_FILE:sortcell>)
+  set_tests_properties(calibration.cli PROPERTIES LABELS unit)
 endif()

@@ -35,6 +35,7 @@ void add_eval_command(CLI::App& root);
 void add_listen_command(CLI::App& root);
 void add_say_command(CLI::App& root);
 void add_eval_speech_command(CLI::App& root);
+void add_calibrate_command(CLI::App& root);
 // Later issues add their commands here and in CMakeLists.txt (one file each):
 // parse, recognise, synth, eval, program, listen, say, run, model, calibrate.
 

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   add_listen_command(app);
   add_say_command(app);
   add_eval_speech_command(app);
+  add_calibrate_command(app);
 
   try {
     app.parse(argc, argv);

@@ -110,7 +110,7 @@ TEST_CASE("the camera extrinsic from 4 frames of a board: within 2 mm and 0.3 de
     const double pos = calibration::translation_error(extrinsic, camera.T_robot_camera);
     // What matters for picking: table points mapped into the robot frame.
     double table = 0;
-    for (const Eigen::Vector3d p : {Eigen::Vector3d(0.3, -0.4, 0), Eigen::Vector3d(0.8, 0.4, 0)}) {
+    for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.3, -0.4, 0), Eigen::Vector3d(0.8, 0.4, 0)}) {
       const Eigen::Vector3d in_camera = camera.T_robot_camera.inverse() * p;
       table = std::max(table, (extrinsic * in_camera - p).norm());
     }
