@@ -8,7 +8,8 @@ add_executable(test_kernel
   kernel/test_loader.cpp
   kernel/test_config.cpp
   kernel/test_faults.cpp
-  kernel/test_fake_contracts.cpp)
+  kernel/test_fake_contracts.cpp
+  kernel/test_trust.cpp)
 target_link_libraries(test_kernel PRIVATE sortcell_kernel sortcell::conformance doctest::doctest)
 target_compile_definitions(test_kernel PRIVATE
   SORTCELL_FAKE_PLUGIN_DIR="${SORTCELL_FAKE_PLUGIN_DIR}"
@@ -29,6 +30,9 @@ foreach(cfg IN LISTS shipped_configs)
   add_test(NAME config_check.${cfg_name} COMMAND sortcell config check "${cfg}")
   set_tests_properties(config_check.${cfg_name} PROPERTIES LABELS "config")
 endforeach()
+
+# Malformed inputs of every kind, run through the CLI (tests/bad_input/cases.yaml).
+add_subdirectory(bad_input)
 
 # The session, closed loop with the real plugins (slow: labelled `session`).
 add_executable(test_session session/test_session.cpp)

@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "sortcell/kernel/session.hpp"
+#include "sortcell/rule_matcher.hpp"
 #include "sortcell/scene/atomic_file.hpp"
 
 namespace sortcell::cli {
@@ -26,6 +27,10 @@ int run(const RunOptions& o) {
   if (!o.state.empty()) setup.state_dir = o.state;
   auto cell = kernel::open_session_cell(setup);
   if (!cell) return user_error(cell.error());
+  // The rule base is read when its plugin starts: one it refuses (written by a newer
+  // sortcell, say) is the user's to settle, not an internal error of the session.
+  if (auto matcher = (*cell)->get<RuleMatcher>("rule_matcher"); !matcher)
+    return user_error(matcher.error());
   g_stop = &(*cell)->stop_flag();
   std::signal(SIGINT, on_interrupt);
 

@@ -1,4 +1,5 @@
 // sortcell: the command-line front of the kernel.
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <exception>
@@ -15,6 +16,9 @@ void finish(int code) { g_exit_code = code; }
 
 int main(int argc, char** argv) {
   using namespace sortcell::cli;
+  // Logs go to stderr with the diagnostics: stdout carries only a command's output (JSON, maps).
+  spdlog::set_default_logger(
+      std::make_shared<spdlog::logger>("", std::make_shared<spdlog::sinks::stderr_color_sink_mt>()));
   CLI::App app{"sortcell: tell a robot cell how to sort what lies in front of it"};
   app.require_subcommand(1);
   std::string log_level = "warn";

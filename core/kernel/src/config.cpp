@@ -1,5 +1,6 @@
 // The cell config: one YAML file naming a plugin per role and the cell's geometry.
 #include <cstdlib>
+#include <fstream>
 #include <set>
 
 #include "sortcell/kernel/cell.hpp"
@@ -119,7 +120,13 @@ fs::path xdg_dir(const char* env, const char* fallback) {
 
 void read_camera(Checker& check, const YAML::Node& node, const fs::path& base, Camera& camera) {
   if (node.IsScalar()) {
-    auto cam = scene::read_camera_yaml(resolve(base, node.Scalar()));
+    const fs::path file = resolve(base, node.Scalar());
+    std::error_code ec;
+    if (!fs::exists(file, ec)) {  // named at the config's line, like cell.arm and cell.world
+      check.error(node, "cell.camera: file " + file.string() + " does not exist");
+      return;
+    }
+    auto cam = scene::read_camera_yaml(file);
     if (cam) camera = *cam; else check.add_text(cam.message());
     return;
   }
@@ -228,6 +235,25 @@ void read_plugins(Checker& check, const YAML::Node& plugins, const fs::path& bas
   }
 }
 
+// The place of the first byte that text never holds (a control character other
+// than tab, newline and carriage return), if any.
+std::optional<YAML::Mark> first_control_byte(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  YAML::Mark mark;
+  mark.line = mark.column = 0;
+  for (char c; in.get(c);) {
+    const auto b = static_cast<unsigned char>(c);
+    if ((b < 0x20 && b != '\t' && b != '\n' && b != '\r') || b == 0x7f) return mark;
+    if (b == '\n') {
+      ++mark.line;
+      mark.column = 0;
+    } else {
+      ++mark.column;
+    }
+  }
+  return std::nullopt;
+}
+
 void check_plugins(Checker& check, const CellConfig& config) {
   const auto policy = default_search_policy(config.allow_untrusted_plugins);
   // Named references, not a structured binding: clang before 16 cannot capture one in a lambda.
@@ -268,6 +294,10 @@ Result<CellConfig> load_cell_config(const fs::path& file, bool with_plugins) {
   out.file = fs::absolute(file).lexically_normal();
   const fs::path base = out.file.parent_path();
   Checker check(file.string());
+  if (auto binary = first_control_byte(file)) {  // YAML's own message would quote the raw byte
+    check.error(*binary, "the file holds binary data, not YAML text");
+    return check.as_error();
+  }
   try {
     out.root = YAML::LoadFile(file.string());
   } catch (const YAML::ParserException& e) {

@@ -62,9 +62,24 @@ std::string trust_problem(const fs::path& file) {
 }
 
 namespace {
-Result<std::shared_ptr<PluginLibrary>> open_trusted(const fs::path& path, const SearchPolicy& policy) {
+// A file found in a search folder must really lie in one: a symlink there must not
+// pull in a library from elsewhere. (An explicit `library:` path is the config's choice.)
+std::string outside_problem(const fs::path& file, const SearchPolicy& policy) {
+  std::error_code ec;
+  const fs::path real = fs::weakly_canonical(file, ec);
+  for (const auto& folder : policy.folders) {
+    if (real.parent_path() == fs::weakly_canonical(folder, ec)) return {};
+  }
+  return "it is a symlink to " + real.string() + ", outside the plugin search path";
+}
+
+// `searched`: the file was found in a search folder (not named by the config).
+Result<std::shared_ptr<PluginLibrary>> open_trusted(const fs::path& path,
+                                                    const SearchPolicy& policy,
+                                                    bool searched = true) {
   if (!policy.allow_untrusted) {
-    const std::string problem = trust_problem(path);
+    std::string problem = trust_problem(path);
+    if (problem.empty() && searched) problem = outside_problem(path, policy);
     if (!problem.empty())
       return make_error(path.string() + ": refused to load plugin: " + problem +
                         "; set allow_untrusted_plugins: true in the cell config to load it anyway");
@@ -102,7 +117,7 @@ Result<std::shared_ptr<PluginLibrary>> find_plugin(const std::string& name, cons
     std::error_code ec;
     if (!fs::exists(library, ec))
       return make_error(library.string() + ": plugin library '" + name + "' does not exist");
-    auto lib = open_trusted(library, policy);
+    auto lib = open_trusted(library, policy, false);
     if (!lib) return lib;
     if ((*lib)->info().name != name)
       return make_error(library.string() + ": this library is plugin '" + (*lib)->info().name +

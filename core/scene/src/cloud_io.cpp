@@ -1,10 +1,14 @@
 #include "sortcell/scene/cloud_io.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <sstream>
+#include <vector>
 
 #include <fmt/format.h>
 #include <pcl/PCLPointCloud2.h>
@@ -157,6 +161,81 @@ std::optional<Format> sniff(const std::filesystem::path& path) {
   return std::nullopt;
 }
 
+// A header that declares more points than the file can hold (binary: the point's bytes
+// each, ASCII: at least 2 bytes each, compressed: LZF shrinks about 100 times at most),
+// found before PCL allocates them.
+std::optional<std::string> declared_size_problem(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  long long points = -1, width = 1, height = 1, step = 0;
+  std::vector<long long> sizes, counts;
+  std::string line, data;
+  std::uintmax_t header_bytes = 0;
+  while (data.empty() && std::getline(in, line)) {
+    header_bytes += line.size() + 1;
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    long long v = 0;
+    if (key == "POINTS") words >> points;
+    if (key == "WIDTH") words >> width;
+    if (key == "HEIGHT") words >> height;
+    if (key == "SIZE") while (words >> v) sizes.push_back(v);
+    if (key == "COUNT") while (words >> v) counts.push_back(v);
+    if (key == "DATA") words >> data;
+  }
+  if (data.empty()) return std::nullopt;  // PCL reports the malformed header
+  if (points < 0) points = width * height;
+  if (points < 0 || width < 0 || height < 0) return "malformed PCD header (a negative size)";
+  for (std::size_t i = 0; i < sizes.size(); ++i)
+    step += std::max(0LL, sizes[i]) * (i < counts.size() ? std::max(1LL, counts[i]) : 1);
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  const double body = size > header_bytes ? static_cast<double>(size - header_bytes) : 0.0;
+  const double need = static_cast<double>(points) * (data == "ascii"                ? 2.0
+                                                     : data == "binary_compressed" ? step / 128.0
+                                                                                   : step);
+  if (need > body)
+    return fmt::format("truncated PCD: the header declares {} points, the file holds fewer",
+                       points);
+  return std::nullopt;
+}
+
+// PCL reads a word of an ASCII body as 0 (atof), so a file of words would pass as points:
+// the first word that is not a number (or nan), at its line and column.
+std::optional<Diagnostic> first_non_number(const std::filesystem::path& path,
+                                           std::uintmax_t data_index) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t start = std::min<std::size_t>(data_index, text.size());
+  int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + start, '\n'));
+  std::size_t line_start = text.rfind('\n', start == 0 ? 0 : start - 1);
+  line_start = line_start == std::string::npos ? 0 : line_start + 1;
+  for (std::size_t i = start; i < text.size();) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      line_start = ++i;
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r') {
+      ++i;
+      continue;
+    }
+    std::size_t end = i;
+    while (end < text.size() && !std::strchr(" \t\r\n", text[end])) ++end;
+    const char* first = text.data() + i + (c == '+' ? 1 : 0);
+    double value = 0;
+    const auto [ptr, err] = std::from_chars(first, text.data() + end, value);
+    if (err != std::errc() || ptr != text.data() + end) {
+      const std::string word = text.substr(i, std::min<std::size_t>(end - i, 40));
+      return Diagnostic{path.string(), line, static_cast<int>(i - line_start) + 1,
+                        "'" + word + "' is not a number (the DATA section holds numbers only)"};
+    }
+    i = end;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::size_t count_finite(const Cloud& cloud) {
@@ -185,16 +264,37 @@ Result<Cloud::Ptr> load_cloud(const std::filesystem::path& path) {
       int version = 0, data_type = 0;
       unsigned int data_index = 0;
       // The header alone first: a broken header and a broken body get different messages.
-      if (reader.readHeader(path.string(), blob, origin, orientation, version, data_type,
-                            data_index) < 0) {
-        return file_error(path, "malformed PCD header");
+      // PCL's readHeader allocates POINTS x the point's bytes: check that first.
+      if (auto problem = declared_size_problem(path)) return file_error(path, *problem);
+      int header = -1;
+      try {
+        header = reader.readHeader(path.string(), blob, origin, orientation, version, data_type,
+                                   data_index);
+      } catch (const std::exception&) {  // std::bad_alloc, std::length_error inside PCL
       }
+      if (header < 0) return file_error(path, "malformed PCD header");
       const std::size_t declared = static_cast<std::size_t>(blob.width) * blob.height;
       // PCL's read() dereferences a null buffer for a header without fields or points.
       if (blob.fields.empty()) return file_error(path, "malformed PCD header");
       if (declared == 0) return file_error(path, "the cloud is empty (no finite point)");
+      // A COUNT of -1 reads as 4294967295 and sends PCL's binary reader past its buffer.
+      for (const auto& f : blob.fields) {
+        const std::uint64_t end = f.offset + std::uint64_t{type_size(f.datatype)} * f.count;
+        if (f.count == 0 || type_size(f.datatype) == 0 || end > blob.point_step) {
+          return file_error(path, "malformed PCD header: field '" + f.name +
+                                      "' has a bad SIZE, TYPE or COUNT");
+        }
+      }
+      if (data_type == 0) {
+        if (auto bad = first_non_number(path, data_index)) return make_error(bad->format());
+      }
       blob = pcl::PCLPointCloud2();
-      if (reader.read(path.string(), blob, origin, orientation, version) < 0) {
+      int rc = -1;
+      try {
+        rc = reader.read(path.string(), blob, origin, orientation, version);
+      } catch (const std::exception&) {  // std::bad_alloc, std::length_error inside PCL
+      }
+      if (rc < 0) {
         return file_error(path, fmt::format("cannot read the PCD data (truncated or corrupt; "
                                             "the header declares {} points)", declared));
       }

@@ -82,7 +82,13 @@ Result<SemanticMap> parse_semantic_map(const std::string& xml, const std::string
                          (root ? root.name() : "") + ">");
   }
   SemanticMap map;
-  if (auto frame = root.attribute("frame")) map.frame = frame.value();
+  if (auto frame = root.attribute("frame")) {
+    // Poses are used as robot coordinates: a map in another frame would send the arm astray.
+    if (std::string(frame.value()) != "robot")
+      return reader.at(root, fmt::format("frame=\"{}\": the semantic map must be in the robot "
+                                         "frame (frame=\"robot\")", frame.value()));
+    map.frame = frame.value();
+  }
   if (auto stamp = root.attribute("stamp")) {
     auto v = reader.number(root, stamp);
     if (!v) return v.error();

@@ -48,6 +48,8 @@ class TopicTreeMatcher final : public RuleMatcher {
       log().info("read {} rule(s) from {}", rules_.size(), file_.string());
       return {};
     }
+    if (from_newer_version(file_))
+      return make_error(rules.message() + "\n(the file was left as it is: a newer sortcell wrote it)");
     if (p.get_string("on_corrupt") == "fail")
       return make_error(rules.message() + "\n(the file was left as it is; fix or remove it)");
     auto aside = set_aside(file_);

@@ -216,6 +216,15 @@ Status write_rules(const std::filesystem::path& file, const std::vector<Rule>& r
   return {};
 }
 
+bool from_newer_version(const std::filesystem::path& file) {
+  try {
+    const YAML::Node root = YAML::LoadFile(file.string());
+    return root.IsMap() && root["version"] && root["version"].as<int>() > kRuleFileVersion;
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
 Result<std::filesystem::path> set_aside(const std::filesystem::path& file) {
   for (int n = 1; n < 10000; ++n) {
     const std::filesystem::path target = file.string() + ".corrupt-" + std::to_string(n);

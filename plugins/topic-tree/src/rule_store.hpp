@@ -19,6 +19,9 @@ Result<std::vector<Rule>> read_rules(const std::filesystem::path& file);
 std::string rules_to_yaml(const std::vector<Rule>& rules);
 // Writes beside the file, flushes to disk, then renames over it.
 Status write_rules(const std::filesystem::path& file, const std::vector<Rule>& rules);
+// True when the file declares a version newer than this sortcell reads: such a
+// file is not corrupt, and moving it aside would hide it from the newer sortcell.
+bool from_newer_version(const std::filesystem::path& file);
 // Moves a corrupt file to FILE.corrupt-N (the first free N); returns the new path.
 Result<std::filesystem::path> set_aside(const std::filesystem::path& file);
 

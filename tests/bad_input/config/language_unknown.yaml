@@ -1,0 +1,5 @@
+version: 1
+cell:
+  language: fr
+plugins:
+  speech: {plugin: text}

@@ -1,0 +1,3 @@
+# A list where the config's map is expected.
+- version: 1
+- plugins: {speech: text}

@@ -1,0 +1,3 @@
+version: 1
+plugins:
+  speech: {plugin: text, params: {ecko: true}}

@@ -1,0 +1,5 @@
+version: 1
+cell:
+  safe_height: high
+plugins:
+  speech: {plugin: text}

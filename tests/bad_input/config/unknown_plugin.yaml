@@ -1,0 +1,4 @@
+version: 1
+plugins:
+  speech: {plugin: text}
+  recogniser: {plugin: no_such_recogniser}

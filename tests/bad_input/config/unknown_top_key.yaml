@@ -1,0 +1,3 @@
+version: 1
+plugin:                 # a typo of 'plugins'
+  speech: {plugin: text}

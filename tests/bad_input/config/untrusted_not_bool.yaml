@@ -1,0 +1,4 @@
+version: 1
+allow_untrusted_plugins: sometimes
+plugins:
+  speech: {plugin: text}

@@ -1,0 +1,3 @@
+version: one
+plugins:
+  speech: {plugin: text}

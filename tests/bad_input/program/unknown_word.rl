@@ -1,0 +1,4 @@
+INIT
+BEGIN
+FLY P1
+END

@@ -1,0 +1,5 @@
+version: 1
+rules:
+  - id: first
+    object: {name: apple}
+    destination: {location: left}

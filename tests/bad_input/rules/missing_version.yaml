@@ -1,0 +1,4 @@
+rules:
+  - id: 1
+    object: {name: apple}
+    destination: {location: left}

@@ -1,0 +1,3 @@
+# A huge count.
+objects:
+  - {name: apple, count: 1000000}

@@ -1,0 +1,4 @@
+# Unclosed flow map.
+objects:
+  - {name: apple, colour: red, count: 1
+destinations: []
