@@ -37,14 +37,15 @@ def log(msg):
     print(f"[bench {time.strftime('%H:%M:%S')}] {msg}", flush=True)
 
 
-def run(cmd, **kw):
-    """Runs a command; returns (stdout, wall ms). A failure stops the bench with its stderr."""
+def run(cmd, both=False, **kw):
+    """Runs a command; returns (stdout, wall ms), with both: stdout + stderr. A failure stops
+    the bench with its stderr."""
     t = time.perf_counter()
     p = subprocess.run(cmd, capture_output=True, text=True, **kw)
     ms = (time.perf_counter() - t) * 1000.0
     if p.returncode != 0:
         sys.exit(f"bench: error: {' '.join(cmd)} exited {p.returncode}\n{p.stderr[-3000:]}")
-    return p.stdout, ms
+    return (p.stdout + "\n" + p.stderr if both else p.stdout), ms
 
 
 def pct(values, q):
@@ -174,7 +175,12 @@ class Bench:
         label = label or pipeline
         cmd = [self.rec_exe, "recognise", "--config", config, "--pipeline", label, "--set",
                set_name, "--out", self.results, "--stride", str(stride), *extra, *scenes]
-        run(["nice", "-n", "10", *cmd])
+        p = subprocess.run(["nice", "-n", "10", *cmd], capture_output=True, text=True)
+        if p.returncode != 0:  # a crashing recogniser is a result too: say so, go on
+            last = (p.stderr.strip().splitlines() or ["(no message)"])[-1][:300]
+            log(f"{label} on {set_name} FAILED (exit {p.returncode}): {last}")
+            self.notes.append(f"`{label}` on set {set_name} failed (exit {p.returncode}): {last}")
+            return
         if process:
             for d in scenes[: self.n_process]:
                 _, ms = run(["nice", "-n", "10", self.sortcell, "recognise", "--config", config,
@@ -213,6 +219,9 @@ class Bench:
     def recognition(self):
         fruit = os.path.join(CONFIGS, "models", "fruit")
         milk_models = os.path.join(CONFIGS, "models", "milk")
+        if self.a.sets:
+            self.sets_only(self.a.sets.split(","), fruit)
+            return
         for p in OURS:
             log(f"milk scene: {p}")
             self.ours(p, self.milk_config(p), "milk", self.sets["milk"])
@@ -224,7 +233,10 @@ class Bench:
             cfg = self.config(self.milk_config(p), f"osd_{p}", {"models": fruit})
             self.ours(p, cfg, "OSD", self.sets["OSD"], extra=["--segmentation",
                                                               "--max-distance", "0.03"])
-        for s in ["A", "B", "C", "D", "H"]:
+        self.sets_only(["A", "B", "C", "D", "H"], fruit)
+
+    def sets_only(self, names, fruit):
+        for s in names:
             scenes = self.sets[s]
             for p in OURS:
                 log(f"set {s}: {p} ({len(scenes)} scenes)")
@@ -234,9 +246,10 @@ class Bench:
             self.open3d(fruit, s, scenes[: self.n_open3d])
 
     def scaling(self):
+        parts = self.a.scaling.split(",")
         data = os.path.join(self.tmp, "scaling")
         self.objects_sets = {}
-        for k in [1, 3, 5, 7, 10, 15]:
+        for k in [1, 3, 5, 7, 10, 15] if "objects" in parts else []:
             dirs = []
             for seed in range(1, self.n_scaling + 1):
                 d = os.path.join(data, f"k{k}", f"scene_{seed}")
@@ -248,7 +261,7 @@ class Bench:
                 log(f"scaling: {k} objects, {p}")
                 self.ours(p, self.fruit_config(p), f"objects-{k}", dirs, process=False)
         d_scenes = self.sets["D"][: self.n_scaling]
-        for n in [5, 10, 20, 50]:
+        for n in [5, 10, 20, 50] if "library" in parts else []:
             lib = os.path.join(self.tmp, "libraries", f"lib{n}")
             run([self.rec_exe, "variants", "--from", os.path.join(CONFIGS, "models", "fruit"),
                  "--count", str(n), "--out", lib])
@@ -256,7 +269,7 @@ class Bench:
                 log(f"scaling: library of {n}, {p}")
                 cfg = self.config(self.fruit_config(p), f"lib{n}_{p}", {"models": lib})
                 self.ours(p, cfg, f"library-{n}", d_scenes, process=False)
-        for stride in [1, 2, 3, 4]:
+        for stride in [1, 2, 3, 4] if "density" in parts else []:
             for p in OURS:
                 log(f"scaling: density 1/{stride}^2, {p}")
                 self.ours(p, self.fruit_config(p), f"density-{stride}", d_scenes, stride=stride,
@@ -324,7 +337,8 @@ class Bench:
             report = os.path.join(d, "report.json")
             out, wall = run(["nice", "-n", "10", self.sortcell, "--log-level", "debug", "run",
                              "--config", cfg, "--fresh", "--state", os.path.join(d, "state"),
-                             "--world", wpath, "--script", spath, "--report", report])
+                             "--world", wpath, "--script", spath, "--report", report],
+                            both=True)  # the log (stderr) carries the time stamps
             with open(report) as f:
                 rep = json.load(f)
             self.session_rows.append(self.score_session(d, cfg, world, lines, valid, rep, out,
@@ -834,10 +848,36 @@ def main():
                     help="comma-separated parts (for trying the bench out)")
     ap.add_argument("--sessions-json", default="",
                     help="write the session rows here (with --only sessions) or read them")
+    ap.add_argument("--results-from", default="",
+                    help="write the report from these results.jsonl files (comma-separated)")
+    ap.add_argument("--note", action="append", default=[], help="a note for the report")
+    ap.add_argument("--sets", default="", help="recognition on these of A,B,C,D,H only")
+    ap.add_argument("--scaling", default="objects,library,density", help="which scaling curves")
     ap.add_argument("--serial", action="store_true",
                     help="run the sessions after the rest instead of beside it")
     args = ap.parse_args()
     b = Bench(args)
+    if args.results_from:
+        # Report only, from the results of earlier (parallel) runs of this bench.
+        rows, seen = [], set()
+        for path in args.results_from.split(","):
+            b.results = path
+            for r in b.load_rows():  # a scene measured twice counts once
+                key = (r["pipeline"], r["set"], r["scene"].split("/sortcell-bench-")[-1]
+                       .split("/", 1)[-1])
+                if key not in seen:
+                    seen.add(key)
+                    rows.append(r)
+        with open(args.sessions_json) as f:
+            b.session_rows = json.load(f)
+        b.notes += args.note
+        b.pictures = {}
+        for s in ["A", "B", "C", "D", "H", "milk", "OSD"]:
+            if os.path.exists(os.path.join(b.fig_dir, f"recognise_{s}.png")):
+                b.pictures[s] = (f"recognise_{s}.png", "first scene" if s != "OSD" else "last scene")
+        write_report(b, rows, args)
+        log(f"wrote {b.out_md}")
+        return
     parts = args.only.split(",")
     log(f"temporary folder {b.tmp}")
     b.session_rows, b.pictures = [], {}
@@ -862,8 +902,9 @@ def main():
     if "sessions" in parts:
         b.sessions()
         if args.sessions_json:
-            with open(args.sessions_json, "w") as f:
+            with open(args.sessions_json + ".part", "w") as f:
                 json.dump(b.session_rows, f)
+            os.replace(args.sessions_json + ".part", args.sessions_json)
     elif args.sessions_json:
         # Measured by a parallel `--only sessions` run of this bench: wait for it.
         for _ in range(720):

@@ -115,6 +115,7 @@ def main():
         for scene_dir in a.scenes:
             t_load = time.perf_counter()
             cloud = o3d.io.read_point_cloud(os.path.join(scene_dir, "scene.pcd"))
+            cloud.remove_non_finite_points()  # an organised frame's NaN pixels
             cam_path = os.path.join(scene_dir, "camera.yaml")
             T = read_camera(cam_path) if os.path.exists(cam_path) else np.eye(4)
             load_ms = (time.perf_counter() - t_load) * 1000.0
