@@ -72,6 +72,22 @@ destinations:
         std::string::npos);
 }
 
+TEST_CASE("world spec: calibration boards") {
+  TempDir dir;
+  write_text(dir / "w.yaml",
+             "objects: []\nboards:\n  - {rows: 7, cols: 10, square: 0.03, pose: {x: 0.5, yaw: 90}}\n"
+             "  - {pose: {y: 0.1}}\n");
+  auto spec = scene::read_world_spec(dir / "w.yaml");
+  REQUIRE_MESSAGE(spec.ok(), spec.message());
+  REQUIRE(spec->boards.size() == 2);
+  CHECK(spec->boards[0].square == doctest::Approx(0.03));
+  CHECK(spec->boards[0].pose.translation().x() == doctest::Approx(0.5));
+  CHECK(spec->boards[0].pose.linear()(1, 0) == doctest::Approx(1.0));  // x axis turned to +y
+  CHECK(spec->boards[1].rows == 7);  // defaults
+  CHECK(spec->boards[1].cols == 10);
+  CHECK(spec->boards[1].square == doctest::Approx(0.025));
+}
+
 TEST_CASE("world spec: errors carry file, line and column") {
   TempDir dir;
   struct Case {
@@ -86,6 +102,10 @@ TEST_CASE("world spec: errors carry file, line and column") {
       {"obj: []\n", ":1:1: error: world: unknown key 'obj'"},
       {"destinations:\n  - {location: left}\n  - {location: left}\n", "two containers"},
       {"", "the file is empty"},
+      {"boards:\n  - {rows: 2, pose: {x: 0.5}}\n", ":2:12: error: rows: expected an integer from 3"},
+      {"boards:\n  - {rows: 7, cols: 10}\n", "board: missing key 'pose'"},
+      {"boards:\n  - {square: 0, pose: {}}\n", "square: expected 0.002 to 0.5"},
+      {"boards: {rows: 7}\n", "boards: expected a list"},
   };
   int n = 0;
   for (const auto& c : cases) {
