@@ -483,6 +483,8 @@ def fit_power(xs, ys):
 
 
 def growth_word(b):
+    if math.isnan(b):
+        return "–"
     if b < 0.85:
         return "sub-linear"
     if b <= 1.15:
@@ -532,9 +534,9 @@ def plot_objects(summary, path):
     plt.figure(figsize=(6, 4))
     for p in OURS:
         ks = [k for k in [1, 3, 5, 7, 10, 15] if (p, f"objects-{k}") in summary]
-        plt.plot(ks, [summary[(p, f"objects-{k}")]["median_ms"] for k in ks], "o-", label=p)
+        plt.plot(ks, [summary[(p, f"objects-{k}")]["median_cpu_ms"] for k in ks], "o-", label=p)
     plt.xlabel("objects per scene")
-    plt.ylabel("median pipeline time per scene (ms)")
+    plt.ylabel("median pipeline CPU time per scene (ms)")
     plt.yscale("log")
     plt.grid(True, which="both", alpha=0.3)
     plt.legend()
@@ -695,6 +697,8 @@ def write_report(b, rows, args):
 
     # Scaling
     w("## Scaling\n")
+    w("Median process CPU time of the pipeline's work per scene (the wall times of this run "
+      "are dominated by the machine's load); the exponent b is fitted in log-log.\n")
     growth = {}
     w("### Objects per scene\n")
     w("| pipeline | " + " | ".join(f"{k} objects" for k in [1, 3, 5, 7, 10, 15]) +
@@ -702,10 +706,12 @@ def write_report(b, rows, args):
     w("|---|" + "---|" * 8)
     for p in OURS:
         ks = [k for k in [1, 3, 5, 7, 10, 15] if (p, f"objects-{k}") in S]
-        ts = [S[(p, f"objects-{k}")]["median_ms"] for k in ks]
+        ts = [S[(p, f"objects-{k}")]["median_cpu_ms"] for k in ks]
         bexp = fit_power(ks, ts) if len(ks) > 2 else float("nan")
         growth[("objects", p)] = bexp
-        w(f"| {p} | " + " | ".join(f"{fmt(t)} ms" for t in ts) +
+        cells = [f"{fmt(S[(p, f'objects-{k}')]['median_cpu_ms'])} ms"
+                 if (p, f"objects-{k}") in S else "–" for k in [1, 3, 5, 7, 10, 15]]
+        w(f"| {p} | " + " | ".join(cells) +
           f" | b = {fmt(bexp, 2)} | {growth_word(bexp)} |")
     w("")
     plot_objects(S, os.path.join(b.fig_dir, "time_vs_objects.png"))
@@ -718,10 +724,12 @@ def write_report(b, rows, args):
     w("|---|---|---|---|---|---|---|")
     for p in ["global", "cshot"]:
         ns = [n for n in [5, 10, 20, 50] if (p, f"library-{n}") in S]
-        ts = [S[(p, f"library-{n}")]["median_ms"] for n in ns]
+        ts = [S[(p, f"library-{n}")]["median_cpu_ms"] for n in ns]
         bexp = fit_power(ns, ts) if len(ns) > 2 else float("nan")
         growth[("library", p)] = bexp
-        w(f"| {p} | " + " | ".join(f"{fmt(t)} ms" for t in ts) +
+        cells = [f"{fmt(S[(p, f'library-{n}')]['median_cpu_ms'])} ms"
+                 if (p, f"library-{n}") in S else "–" for n in [5, 10, 20, 50]]
+        w(f"| {p} | " + " | ".join(cells) +
           f" | b = {fmt(bexp, 2)} | {growth_word(bexp)} |")
     w("")
     w("### Cloud density\n")
@@ -731,7 +739,7 @@ def write_report(b, rows, args):
     for p in OURS:
         ks = [k for k in [1, 2, 3, 4] if (p, f"density-{k}") in S]
         pts = [S[(p, f"density-{k}")]["points"] for k in ks]
-        ts = [S[(p, f"density-{k}")]["median_ms"] for k in ks]
+        ts = [S[(p, f"density-{k}")]["median_cpu_ms"] for k in ks]
         bexp = fit_power(pts, ts) if len(ks) > 2 else float("nan")
         w(f"| {p} | " + " | ".join(f"{int(n)} pts: {fmt(t)} ms" for n, t in zip(pts, ts)) +
           f" | b = {fmt(bexp, 2)} ({growth_word(bexp)}) |")
@@ -792,7 +800,8 @@ def write_report(b, rows, args):
     w("|---|---|---|")
     if g_d:
         w(f"| default recogniser (`global`): median <= 5 ms pipeline time, 7 objects 640x480 | "
-          f"{fmt(g_d['median_ms'])} ms (set D) | {'yes' if g_d['median_ms'] <= 5 else 'no'} |")
+          f"{fmt(g_d['median_ms'])} ms wall, {fmt(g_d['median_cpu_ms'])} ms CPU (set D) | "
+          f"{'yes' if g_d['median_ms'] <= 5 else 'no'} |")
     w(f"| `global` accurate >= 99.5 % on A-D | {fmt_pct(acc_ad)} | "
       f"{'yes' if acc_ad >= 0.995 else 'no'} |")
     if h:
