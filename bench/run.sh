@@ -5,6 +5,7 @@
 set -eu
 cd "$(dirname "$0")/.."
 BUILD="${SORTCELL_BENCH_BUILD:-build-bench}"
+./scripts/install-deps.sh bench
 if [ ! -f "$BUILD/build.ninja" ]; then
   cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release
 fi

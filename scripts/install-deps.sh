@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages sortcell needs, only those missing. Idempotent.
 # As root it runs apt-get; otherwise it prints the one command to run.
+# Usage: scripts/install-deps.sh [bench] [fuzz]: the build and the tests need
+# only the base list; bench/run.sh and tools/fuzz.sh add their own groups.
 set -euo pipefail
 
 PACKAGES=(
@@ -13,9 +15,14 @@ PACKAGES=(
   libespeak-ng-dev espeak-ng can-utils
   libpulse-dev flite
   libopencv-dev
-  clang-14 libfuzzer-14-dev
-  python3-numpy python3-matplotlib python3-yaml python3-open3d
 )
+for group in "$@"; do
+  case "$group" in
+    bench) PACKAGES+=(python3-numpy python3-matplotlib python3-yaml python3-open3d) ;;
+    fuzz) PACKAGES+=(clang-14 libfuzzer-14-dev) ;;
+    *) echo "install-deps.sh: unknown group '$group' (expected bench or fuzz)" >&2; exit 1 ;;
+  esac
+done
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -16,11 +16,11 @@ shift || true
 build=${FUZZ_BUILD:-$root/build-fuzz}
 jobs=${FUZZ_JOBS:-2}
 
-# clang-14 and libFuzzer (Debian packages; the list lives in scripts/install-deps.sh).
+# clang-14 and libFuzzer (Debian packages: the `fuzz` group of scripts/install-deps.sh).
 have_fuzzer() { compgen -G "/usr/lib/llvm-14/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a" >/dev/null; }
 if ! command -v clang++-14 >/dev/null || ! have_fuzzer; then
   if [ "$(id -u)" -eq 0 ]; then
-    "$root/scripts/install-deps.sh"
+    "$root/scripts/install-deps.sh" fuzz
   fi
   if ! command -v clang++-14 >/dev/null || ! have_fuzzer; then
     echo "fuzz.sh: clang-14 is missing; run: sudo apt-get install -y clang-14 libfuzzer-14-dev" >&2
