@@ -71,8 +71,9 @@ inline bool is_utf8(std::string_view s) {
 // A property that must hold for every input: abort (a finding) when it does not.
 inline void require(bool holds, std::string_view what, std::string_view detail = {}) {
   if (holds) return;
-  std::fprintf(stderr, "fuzz invariant broken: %.*s\n%.*s\n", static_cast<int>(what.size()),
-               what.data(), static_cast<int>(detail.size()), detail.data());
+  // Strings, not %.*s: an empty string_view may hold a null pointer.
+  std::fprintf(stderr, "fuzz invariant broken: %s\n%s\n", std::string(what).c_str(),
+               std::string(detail).c_str());
   std::abort();
 }
 
