@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Every test: installs what is missing, builds, runs the CTest suite, builds the
 # out-of-tree plugin example against the installed package and runs its
-# contract test, then the AddressSanitizer + UndefinedBehaviorSanitizer build
-# (a subset, listed below; see docs/build.md).
+# contract test, then the AddressSanitizer + UndefinedBehaviorSanitizer and
+# ThreadSanitizer builds (subsets, listed below; see docs/build.md).
 # Usage: scripts/test.sh [--no-sanitize]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -22,18 +22,29 @@ ctest --test-dir "$build" --output-on-failure -j "$jobs"
 step "out-of-tree plugin example"
 "$root/examples/third_party_plugin/check.sh" "$build"
 
-# Under the sanitizers: the parts whose tests have been run clean under ASan +
-# UBSan so far (see docs/build.md); the rest join as they are checked.
-asan_tests=(understanding_tests topic_tree_tests topic_tree_contract test_canopen
-  simulator.contract socketcan.contract)
-asan_ctest='^(understanding_tests|topic_tree_tests|topic_tree_contract|canopen.unit|simulator.contract|socketcan.contract)$'
+# Under the sanitizers: the tests of every part that does not need PCL's
+# recognition templates (those would cost a second PCL build on CI's two
+# cores; see docs/build.md for the full sanitizer run and its last result).
+asan_tests=(understanding_tests topic_tree_tests topic_tree_contract test_canopen simulator.contract
+  socketcan.contract test_kernel test_program test_kinematics test_robot_language
+  test_robot_language_contract test_text_contract)
+asan_ctest='^(understanding_tests|topic_tree_tests|topic_tree_contract|canopen.unit|simulator.contract|socketcan.contract|kernel|program.unit|kinematics.arm|robot_language.unit|test_robot_language_contract|test_text_contract)$'
+# Under ThreadSanitizer: the parts that run threads of their own (the socketcan bus).
+tsan_tests=(test_canopen socketcan.contract)
+tsan_ctest='^(canopen.unit|socketcan.contract)$'
+sanitized() {  # NAME SANITIZER CTEST-REGEX TARGET...
+  local dir="${build}-$1" sanitizer="$2" regex="$3"
+  shift 3
+  [ -f "$dir/build.ninja" ] || cmake -S "$root" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DSORTCELL_SANITIZE="$sanitizer"
+  cmake --build "$dir" -j "$jobs" --target "$@"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    TSAN_OPTIONS=halt_on_error=1 ctest --test-dir "$dir" --output-on-failure -j "$jobs" -R "$regex"
+}
 if [ "$sanitize" = 1 ]; then
   step "AddressSanitizer + UndefinedBehaviorSanitizer build (subset)"
-  asan="${build}-asan"
-  [ -f "$asan/build.ninja" ] || cmake -S "$root" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DSORTCELL_SANITIZE=address
-  cmake --build "$asan" -j "$jobs" --target "${asan_tests[@]}"
-  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir "$asan" --output-on-failure -j "$jobs" -R "$asan_ctest"
+  sanitized asan address "$asan_ctest" "${asan_tests[@]}"
+  step "ThreadSanitizer build (threaded parts)"
+  sanitized tsan thread "$tsan_ctest" "${tsan_tests[@]}"
 fi
 step "all tests passed"
