@@ -308,14 +308,18 @@ struct Session::Impl {
   void listen_while_moving() {
     auto heard = speech->poll();
     if (!heard || heard->status != Utterance::Status::Heard) return;
-    const auto viewpoint = understanding::viewpoint_from_string(cell.geometry().viewpoint);
-    if (understanding->understand(heard->text, options.language, viewpoint).intent !=
-        Intent::Stop) {
+    if (understand(heard->text).intent != Intent::Stop) {
       heard_while_moving.push_back(*heard);
       return;
     }
     report.transcript.push_back({"user", heard->text});
     cell.stop_flag().store(true);
+  }
+
+  // A user turn as a command, in the cell's viewpoint (whose left is left).
+  Command understand(const std::string& text) {
+    const auto viewpoint = understanding::viewpoint_from_string(cell.geometry().viewpoint);
+    return understanding->understand(text, options.language, viewpoint);
   }
 
   Result<Utterance> next_turn() {
@@ -375,8 +379,7 @@ struct Session::Impl {
         continue;
       }
       report.transcript.push_back({"user", heard->text});
-      const auto viewpoint = understanding::viewpoint_from_string(cell.geometry().viewpoint);
-      Command command = understanding->understand(heard->text, options.language, viewpoint);
+      Command command = understand(heard->text);
       if (options.language == "auto") language = command.language;
       if (!respond(command, *map)) break;
     }
