@@ -2,7 +2,6 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
-#define LOCALFEATURES_PLUGIN_NAME "cshot"
 #include "contract_traits.hpp"
 #include "sortcell/conformance/plugin_contract.hpp"
 
@@ -18,7 +17,7 @@ TEST_CASE("cshot: an apple near the work-area corner is found, and the plugin lo
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.linear() = Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   pose.translation() = Eigen::Vector3d(0.7, -0.25, 0.0);
-  auto model = localfeatures_contract::apple();
+  auto model = localfeatures_contract::test_apple();
   auto result = recogniser->recognise(make_frame(render_frame(model.get(), pose, true), "model"));
   REQUIRE(result.ok());
   CHECK(env.log_text().find("descriptor cshot") != std::string::npos);

@@ -2,7 +2,6 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
-#define LOCALFEATURES_PLUGIN_NAME "fpfh"
 #include "contract_traits.hpp"
 #include "sortcell/conformance/plugin_contract.hpp"
 

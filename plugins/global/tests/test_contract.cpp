@@ -1,76 +1,40 @@
 // The generic and the Recogniser contract on the `global` plugin, with a library
-// of two procedural models written to a temporary folder.
+// of two procedural models (conformance/test_models.hpp).
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <filesystem>
 
 #include "sortcell/conformance/plugin_contract.hpp"
 #include "sortcell/conformance/recogniser_contract.hpp"
-#include "sortcell/scene/model_library.hpp"
+#include "sortcell/conformance/test_models.hpp"
 
 namespace {
 
-// An ellipsoid with semi-axes a, b, c, bottom at z = 0, in one colour.
-sortcell::Cloud::Ptr ellipsoid(double a, double b, double c, std::uint8_t r, std::uint8_t g,
-                               std::uint8_t bl) {
-  auto cloud = std::make_shared<sortcell::Cloud>();
-  const int n = 6000;
-  const double golden = M_PI * (3.0 - std::sqrt(5.0));
-  for (int i = 0; i < n; ++i) {
-    const double z = 1.0 - 2.0 * (i + 0.5) / n, rr = std::sqrt(1 - z * z);
-    pcl::PointXYZRGBA p;
-    p.x = static_cast<float>(a * rr * std::cos(golden * i));
-    p.y = static_cast<float>(b * rr * std::sin(golden * i));
-    p.z = static_cast<float>(c * z + c);
-    p.r = r, p.g = g, p.b = bl, p.a = 255;
-    cloud->push_back(p);
-  }
-  return cloud;
-}
-
-std::filesystem::path library_dir() {
-  static const std::filesystem::path dir = [] {
-    const auto d = std::filesystem::temp_directory_path() /
-                   ("sortcell-global-contract-" + std::to_string(::getpid()));
-    auto write = [&](const std::string& id, const std::string& name, const std::string& colour,
-                     sortcell::Cloud::Ptr cloud, bool symmetric) {
-      sortcell::scene::ObjectModel m;
-      m.id = id, m.category = "fruit", m.name = name, m.colour = colour, m.shape = "sphere";
-      m.symmetric = symmetric;
-      m.cloud = cloud;
-      const auto [extents, centre] = sortcell::scene::bounding_box(*cloud);
-      m.extents = extents, m.box_centre = centre;
-      REQUIRE(sortcell::scene::write_model(m, d / id).ok());
-    };
-    write("red_ball", "apple", "red", ellipsoid(0.04, 0.04, 0.036, 200, 30, 30), true);
-    write("green_rod", "banana", "green", ellipsoid(0.09, 0.02, 0.02, 60, 180, 40), false);
-    return d;
-  }();
-  return dir;
-}
+using sortcell::conformance::test_apple;
+using sortcell::conformance::test_banana;
+using sortcell::conformance::test_model_library;
 
 struct GlobalTraits {
   using Interface = sortcell::Recogniser;
   static std::string library() { return SORTCELL_TEST_PLUGIN; }
   static std::string recognition_params() {
-    return "{models: '" + library_dir().string() + "', views: 24}";
+    return "{models: '" + test_model_library().string() + "', views: 24}";
   }
   static std::string valid_params() { return recognition_params(); }
   static std::vector<std::string> invalid_params() {
     return {"{}",  // models is required
             "{models: '/no/such/folder'}",
-            "{models: '" + library_dir().string() + "', descriptor: shot}",
-            "{models: '" + library_dir().string() + "', cluster_tolerance: -1}",
-            "{models: '" + library_dir().string() + "', scales: []}"};
+            "{models: '" + test_model_library().string() + "', descriptor: shot}",
+            "{models: '" + test_model_library().string() + "', cluster_tolerance: -1}",
+            "{models: '" + test_model_library().string() + "', scales: []}"};
   }
   static bool exercise(sortcell::Recogniser& r, sortcell::conformance::TestEnvironment&) {
     sortcell::Frame frame = sortcell::conformance::make_frame(
         sortcell::conformance::render_frame(nullptr, {}, true), "table");
     return r.recognise(frame).ok();
   }
-  static sortcell::Cloud::Ptr model_cloud() { return ellipsoid(0.04, 0.04, 0.036, 200, 30, 30); }
+  static sortcell::Cloud::Ptr model_cloud() { return test_apple(); }
   static std::string model_name() { return "apple"; }
   static double position_tolerance() { return 0.005; }
 };
@@ -91,7 +55,7 @@ TEST_CASE("the elongated model is told apart and its axis recovered, whatever it
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     pose.translation() = Eigen::Vector3d(0.5, -0.1, 0.0);
-    auto rod = ellipsoid(0.09, 0.02, 0.02, 60, 180, 40);
+    auto rod = test_banana();
     auto result = r->recognise(make_frame(render_frame(rod.get(), pose, true), "rod"));
     REQUIRE(result.ok());
     const auto objects = named(*result);
@@ -131,7 +95,7 @@ TEST_CASE("two touching objects in one cluster are reported as two") {
     Cloud both;
     for (const Eigen::Vector3d& at :
          {Eigen::Vector3d(centre - half), Eigen::Vector3d(centre + half)})
-      for (auto p : *ellipsoid(0.04, 0.04, 0.036, 200, 30, 30)) {
+      for (auto p : *test_apple()) {
         p.getVector3fMap() += at.cast<float>();
         both.push_back(p);
       }
