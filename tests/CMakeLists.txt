@@ -31,6 +31,10 @@ foreach(cfg IN LISTS shipped_configs)
   set_tests_properties(config_check.${cfg_name} PROPERTIES LABELS "config")
 endforeach()
 
+# Tests that run the real executable as a child process (tests/support).
+add_library(sortcell_test_support INTERFACE)
+target_include_directories(sortcell_test_support INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}/support")
+
 # Malformed inputs of every kind, run through the CLI (tests/bad_input/cases.yaml).
 add_subdirectory(bad_input)
 
@@ -45,7 +49,7 @@ set_tests_properties(session PROPERTIES LABELS "session")
 # Killed (kill -9 through the fault points) and restarted; a stop while moving.
 add_executable(test_restart session/test_restart.cpp)
 target_link_libraries(test_restart PRIVATE sortcell_kernel sortcell::conformance doctest::doctest
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json sortcell_test_support)
 target_compile_definitions(test_restart PRIVATE
   SORTCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SORTCELL_CLI="$<TARGET_FILE:sortcell>")
 add_dependencies(test_restart sortcell)

@@ -1,6 +1,6 @@
 # The bad-input catalogue (docs/bad-input.md): cases.yaml run against the built sortcell.
 add_executable(test_bad_input test_bad_input.cpp)
-target_link_libraries(test_bad_input PRIVATE doctest::doctest yaml-cpp)
+target_link_libraries(test_bad_input PRIVATE doctest::doctest yaml-cpp sortcell_test_support)
 target_compile_definitions(test_bad_input PRIVATE
   SORTCELL_EXE="$<TARGET_FILE:sortcell>"
   SORTCELL_BAD_INPUT_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

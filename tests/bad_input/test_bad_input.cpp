@@ -5,10 +5,6 @@
 // be set aside, byte for byte, when the case says so).
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
@@ -21,7 +17,7 @@
 #include <string>
 #include <vector>
 
-extern char** environ;
+#include "child_process.hpp"
 
 namespace fs = std::filesystem;
 
@@ -98,45 +94,19 @@ struct Outcome {
 Outcome run_sortcell(const std::vector<std::string>& args, const fs::path& input,
                      const Scratch& scratch) {
   const fs::path out_file = scratch.root / "stdout.txt", err_file = scratch.root / "stderr.txt";
-  std::vector<std::string> env_store;
-  for (char** e = environ; *e; ++e) {
-    const std::string kv = *e;
-    if (kv.rfind("XDG_STATE_HOME=", 0) == 0 || kv.rfind("SORTCELL_PLUGIN_PATH=", 0) == 0 ||
-        kv.rfind("SORTCELL_FAULTS=", 0) == 0)
-      continue;
-    env_store.push_back(kv);
-  }
-  env_store.push_back("XDG_STATE_HOME=" + (scratch.root / "xdg").string());
+  std::vector<std::string> argv{kSortcell};
+  argv.insert(argv.end(), args.begin(), args.end());
   // The model-view cache is shared by all cases (it is not stored data, and rebuilding it is slow).
-  env_store.push_back("XDG_CACHE_HOME=" + (kScratch / "cache").string());
-  std::vector<char*> env;
-  for (auto& kv : env_store) env.push_back(kv.data());
-  env.push_back(nullptr);
-
-  std::vector<std::string> argv_store{kSortcell};
-  argv_store.insert(argv_store.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_store) argv.push_back(a.data());
-  argv.push_back(nullptr);
-
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, input.empty() ? "/dev/null" : input.c_str(),
-                                   O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  pid_t pid = 0;
+  const auto exit = sortcell::testing::run_child(
+      argv,
+      {{"XDG_STATE_HOME", (scratch.root / "xdg").string()},
+       {"XDG_CACHE_HOME", (kScratch / "cache").string()},
+       {"SORTCELL_PLUGIN_PATH", std::nullopt},
+       {"SORTCELL_FAULTS", std::nullopt}},
+      {.in = input.empty() ? fs::path("/dev/null") : input, .out = out_file, .err = err_file});
   Outcome o;
-  const int rc = posix_spawn(&pid, kSortcell, &actions, nullptr, argv.data(), env.data());
-  posix_spawn_file_actions_destroy(&actions);
-  REQUIRE_MESSAGE(rc == 0, "cannot start " << kSortcell);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (WIFEXITED(status)) o.exit_code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) o.signal = WTERMSIG(status);
+  o.exit_code = exit.exit_code;
+  o.signal = exit.signal;
   o.out = read_file(out_file);
   o.err = read_file(err_file);
   fs::remove(out_file);

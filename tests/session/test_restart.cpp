@@ -4,20 +4,16 @@
 // heard, and a new round works after it.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "child_process.hpp"
 #include "sortcell/conformance/temp_dir.hpp"
 #include "sortcell/kernel/cell.hpp"
 #include "sortcell/kernel/session.hpp"
 #include "sortcell/scene/world.hpp"
-
-extern char** environ;
 
 using namespace sortcell;
 using namespace sortcell::kernel;
@@ -29,32 +25,14 @@ const std::filesystem::path kSource = SORTCELL_SOURCE_DIR;
 const std::filesystem::path kConfig = kSource / "configs/fruit_cell.yaml";
 const std::filesystem::path kDialogue = kSource / "examples/fruit_sorting/paper_dialogue.txt";
 
-// Runs `sortcell run` with SORTCELL_FAULTS set; the raw wait status.
-int run_cli(const std::vector<std::string>& args, const std::string& faults) {
-  std::vector<std::string> env_strings;
-  for (char** e = environ; *e; ++e)
-    if (std::string(*e).rfind("SORTCELL_FAULTS=", 0) != 0) env_strings.emplace_back(*e);
-  if (!faults.empty()) env_strings.push_back("SORTCELL_FAULTS=" + faults);
-  std::vector<std::string> argv_strings{SORTCELL_CLI, "run"};
-  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
-  auto pointers = [](std::vector<std::string>& v) {
-    std::vector<char*> p;
-    for (auto& s : v) p.push_back(s.data());
-    p.push_back(nullptr);
-    return p;
-  };
-  auto argv = pointers(argv_strings);
-  auto envp = pointers(env_strings);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  REQUIRE(spawned == 0);
-  int status = 0;
-  REQUIRE(waitpid(pid, &status, 0) == pid);
-  return status;
+// Runs `sortcell run` with SORTCELL_FAULTS set (or unset when empty).
+sortcell::testing::ChildExit run_cli(const std::vector<std::string>& args,
+                                     const std::string& faults) {
+  std::vector<std::string> argv{SORTCELL_CLI, "run"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::optional<std::string> fault_env;
+  if (!faults.empty()) fault_env = faults;
+  return sortcell::testing::run_child(argv, {{"SORTCELL_FAULTS", fault_env}}, {});
 }
 
 // What the saved world holds: object id -> where it is ("table", "held", or a slot word).
@@ -98,12 +76,11 @@ TEST_CASE("killed at any fault point and restarted: rules kept, nothing placed t
     CAPTURE(point);
     TempDir state{"sortcell-restart"};
     const auto report = state.path / "report.json";
-    const int killed = run_cli({"--config", kConfig.string(), "--script", kDialogue.string(),
-                                "--world", (kSource / "configs/worlds/paper.yaml").string(),
-                                "--state", state.path.string(), "--report", report.string()},
-                               point);
-    REQUIRE(WIFSIGNALED(killed));
-    CHECK(WTERMSIG(killed) == SIGKILL);
+    const auto killed = run_cli({"--config", kConfig.string(), "--script", kDialogue.string(),
+                                 "--world", (kSource / "configs/worlds/paper.yaml").string(),
+                                 "--state", state.path.string(), "--report", report.string()},
+                                point);
+    REQUIRE(killed.signal == SIGKILL);
     CHECK_FALSE(std::filesystem::exists(report));
 
     const auto before = saved_world(state.path);
@@ -112,11 +89,11 @@ TEST_CASE("killed at any fault point and restarted: rules kept, nothing placed t
     for (const auto& [id, where] : before) placed_before += (where == "left" || where == "right");
 
     // The user starts over with the same words, the same config and state folder.
-    const int restarted = run_cli({"--config", kConfig.string(), "--script", kDialogue.string(),
-                                   "--state", state.path.string(), "--report", report.string()},
-                                  "");
-    REQUIRE(WIFEXITED(restarted));
-    CHECK(WEXITSTATUS(restarted) == 0);
+    const auto restarted = run_cli({"--config", kConfig.string(), "--script", kDialogue.string(),
+                                    "--state", state.path.string(), "--report", report.string()},
+                                   "");
+    REQUIRE(restarted.signal == 0);
+    CHECK(restarted.exit_code == 0);
     const auto r = read_report(report);
     INFO(r.dump(2));
     CHECK(r["completed"] == true);
