@@ -18,7 +18,7 @@ target_include_directories(sortcell_scene PUBLIC
 target_link_libraries(sortcell_scene
   PUBLIC sortcell::interfaces yaml-cpp
   PRIVATE pcl_io pcl_common pcl_filters pcl_features pcl_search pcl_kdtree pcl_segmentation
-          pcl_sample_consensus pcl_registration pugixml::pugixml spdlog::spdlog)
+          pcl_sample_consensus pcl_registration pcl_surface pugixml::pugixml spdlog::spdlog)
 sortcell_target_defaults(sortcell_scene)
 # GCC 12 reports -Warray-bounds inside Eigen 3.4's umeyama (SSE loads), instantiated by
 # PCL's ICP: a known false positive of that pair, not in this project's code.

@@ -34,8 +34,8 @@ struct TempDir {
 
 }  // namespace
 
-// Noise-free frames: the size within 2 mm. Kinect noise widens the box by its spread on
-// every side (docs/models.md: 1 to 5 mm for the bundled fruit), so noisy frames get 6 mm.
+// The size within 2 mm, with and without the Kinect noise model: the MLS smoothing of the
+// merged views takes out the 1 to 5 mm the noise's spread adds to a box of raw points.
 TEST_CASE("model from views: a mesh's size from board-posed rendered views") {
   auto catalogue = render::ModelCatalogue::open_default();
   REQUIRE_MESSAGE(catalogue.ok(), catalogue.message());
@@ -45,10 +45,9 @@ TEST_CASE("model from views: a mesh's size from board-posed rendered views") {
   struct Case {
     const char* model;
     bool noise;
-    double tolerance;
   };
-  for (const Case c : {Case{"013_apple", false, 0.002}, Case{"016_pear", false, 0.002},
-                       Case{"013_apple", true, 0.006}}) {
+  for (const Case c : {Case{"013_apple", false}, Case{"013_apple", true},
+                       Case{"016_pear", true}}) {
     const char* model = c.model;
     CAPTURE(model);
     CAPTURE(c.noise);
@@ -88,6 +87,6 @@ TEST_CASE("model from views: a mesh's size from board-posed rendered views") {
     MESSAGE((std::string(model) + (c.noise ? " (Kinect noise)" : " (no noise)"))
             << ": built " << 1000 * built->extents.transpose() << " mm, mesh "
             << 1000 * truth.transpose() << " mm");
-    CHECK((built->extents - truth).cwiseAbs().maxCoeff() < c.tolerance);
+    CHECK((built->extents - truth).cwiseAbs().maxCoeff() < 0.002);
   }
 }

@@ -15,6 +15,7 @@
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/registration/icp.h>
 #include <pcl/sample_consensus/method_types.h>
+#include <pcl/surface/mls.h>
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
@@ -126,6 +127,21 @@ Cloud::Ptr object_cluster(const Cloud::ConstPtr& in, double tolerance, int min_p
   return out;
 }
 
+// Moves every point onto a quadratic surface fitted by least squares to its neighbours
+// within `radius` (MLS): the depth noise of the views averages out instead of widening the
+// box by its spread, and the misregistration between views averages too.
+Cloud::Ptr smooth(const Cloud::ConstPtr& in, double radius) {
+  auto out = std::make_shared<Cloud>();
+  pcl::MovingLeastSquares<Point, Point> mls;
+  mls.setInputCloud(in);
+  mls.setSearchMethod(std::make_shared<pcl::search::KdTree<Point>>());
+  mls.setSearchRadius(radius);
+  mls.setPolynomialOrder(2);
+  mls.setComputeNormals(false);
+  mls.process(*out);
+  return finite_only(*out);
+}
+
 // Mean squared distance from each source point to its nearest target point, over the
 // pairs closer than `max_distance`; infinity when there are none.
 double mean_squared_distance(const Cloud& source, const pcl::search::KdTree<Point>& tree,
@@ -212,7 +228,7 @@ Result<ModelBuildConfig> read_model_build_config(const std::filesystem::path& pa
                                 "size_classes", "views", "voxel", "outlier_neighbours",
                                 "outlier_stddev", "plane_distance", "cluster_tolerance",
                                 "min_cluster_points", "object_hint", "icp", "icp_max_distance",
-                                "bottom_on_table", "extra"};
+                                "bottom_on_table", "smooth_radius", "extra"};
   for (const auto& kv : root) {
     const auto key = kv.first.Scalar();
     if (std::none_of(std::begin(kKeys), std::end(kKeys), [&](const char* k) { return key == k; })) {
@@ -261,7 +277,8 @@ Result<ModelBuildConfig> read_model_build_config(const std::filesystem::path& pa
                  {"outlier_stddev", &c.outlier_stddev, 0.1, 10},
                  {"plane_distance", &c.plane_distance, 0.0005, 0.05},
                  {"cluster_tolerance", &c.cluster_tolerance, 0.001, 0.1},
-                 {"icp_max_distance", &c.icp_max_distance, 0.0005, 0.05}};
+                 {"icp_max_distance", &c.icp_max_distance, 0.0005, 0.05},
+                 {"smooth_radius", &c.smooth_radius, 0, 0.05}};
   for (const auto& n : numbers) {
     if (!root[n.key]) continue;
     auto v = detail::get_number(file, root[n.key], n.key);
@@ -352,6 +369,7 @@ Result<ObjectModel> build_model(const ModelBuildConfig& config, ModelBuildReport
   }
   // Points seen from one view only, floating off the surface, go before measuring.
   merged = remove_outliers(merged, config.outlier_neighbours, config.outlier_stddev);
+  if (config.smooth_radius > 0) merged = smooth(merged, config.smooth_radius);
   auto [extents, centre] = bounding_box(*merged);
   // The object stands on the table: its bottom, cut off with the table's inliers and out of
   // sight of cameras above the table, is the table plane — when that lies below the lowest

@@ -106,6 +106,12 @@ TEST_CASE("clouds: bad files give one error naming the file") {
   write_text(dir / "noxyz.pcd",
              "VERSION 0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
              "POINTS 1\nDATA ascii\n1 2 3\n");
+  write_text(dir / "zero.pcd",
+             "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\nHEIGHT 1\n"
+             "POINTS 0\nDATA binary\n");
+  write_text(dir / "zero.ply",
+             "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+             "property float z\nend_header\n");
   write_text(dir / "short_ascii.pcd",
              "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
              "POINTS 3\nDATA ascii\n1 2 3\n");
@@ -117,6 +123,7 @@ TEST_CASE("clouds: bad files give one error naming the file") {
       {"empty.pcd", "the file is empty"}, {"nofinite.pcd", "no finite point"},
       {"noxyz.pcd", "no usable x, y, z fields (fields: a b c)"},
       {"short_ascii.pcd", "truncated"}, {"missing.pcd", "no such file"},
+      {"zero.pcd", "the cloud is empty"}, {"zero.ply", "empty"},
   };
   for (const auto& c : cases) {
     auto r = scene::load_cloud(dir / c.file);

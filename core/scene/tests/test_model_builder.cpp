@@ -32,8 +32,9 @@ Eigen::Isometry3d look_at(const Eigen::Vector3d& target, double azimuth, double 
 }
 
 // What a 320x240 depth camera at `pose` sees of `scene` (common frame): a point z-buffer
-// with 3x3 splats, so surfaces hide what is behind them; depth noise of 0.3 mm.
-Cloud render(const Cloud& scene, const Eigen::Isometry3d& pose, std::mt19937& rng) {
+// with 3x3 splats, so surfaces hide what is behind them; Gaussian depth noise of `sigma` (m)
+// along the line of sight.
+Cloud render(const Cloud& scene, const Eigen::Isometry3d& pose, std::mt19937& rng, float sigma) {
   const int w = 320, h = 240;
   const double f = 300, cx = 159.5, cy = 119.5;
   std::vector<float> depth(w * h, std::numeric_limits<float>::infinity());
@@ -57,7 +58,7 @@ Cloud render(const Cloud& scene, const Eigen::Isometry3d& pose, std::mt19937& rn
       }
     }
   }
-  std::normal_distribution<float> noise(0.0f, 0.0003f);
+  std::normal_distribution<float> noise(0.0f, sigma);
   Cloud out;
   for (std::size_t i = 0; i < camera_points.size(); ++i) {
     int u, v;
@@ -114,7 +115,8 @@ std::string pose_yaml(const Eigen::Isometry3d& pose) {
 }
 
 // Renders views of `object` on a table into `dir` and writes the build config; returns its path.
-std::filesystem::path write_views(const TempDir& dir, const Cloud& object, bool with_object = true) {
+std::filesystem::path write_views(const TempDir& dir, const Cloud& object, float sigma,
+                                  bool with_object = true) {
   Cloud scene = table(0.25, 0.003);
   if (with_object) scene += object;
   std::mt19937 rng(7);
@@ -125,7 +127,7 @@ std::filesystem::path write_views(const TempDir& dir, const Cloud& object, bool 
                                     {210.0, 65.0}}) {
     const auto pose = look_at(Eigen::Vector3d(0, 0, 0.03), azimuth, elevation, 0.5);
     const auto file = dir / fmt::format("view_{}.pcd", n++);
-    REQUIRE(scene::save_cloud_binary(file, render(scene, pose, rng)).ok());
+    REQUIRE(scene::save_cloud_binary(file, render(scene, pose, rng, sigma)).ok());
     views += fmt::format("  - {{cloud: {}, pose: {}}}\n", file.filename().string(), pose_yaml(pose));
   }
   const auto config = dir / "build.yaml";
@@ -137,9 +139,9 @@ std::filesystem::path write_views(const TempDir& dir, const Cloud& object, bool 
   return config;
 }
 
-void check_built(const TempDir& dir, const Cloud& object) {
+void check_built(const TempDir& dir, const Cloud& object, float sigma = 0.0003f) {
   const auto [truth, truth_centre] = scene::bounding_box(object);
-  auto config = scene::read_model_build_config(write_views(dir, object));
+  auto config = scene::read_model_build_config(write_views(dir, object, sigma));
   REQUIRE_MESSAGE(config.ok(), config.message());
   CHECK(config->views.size() == 8);
   scene::ModelBuildReport report;
@@ -176,6 +178,13 @@ TEST_CASE("model build: an ellipsoid's size from rendered views, within 2 mm") {
   check_built(dir, ellipsoid(0.04, 0.034, 0.03, 0.01, -0.015));
 }
 
+// The spread of a Kinect v1 at 0.7 m (about 1.5 mm) widens a box measured from raw points by
+// 3 to 5 mm; the MLS smoothing of the merged views takes that out.
+TEST_CASE("model build: an ellipsoid's size from views with 1.5 mm depth noise, within 2 mm") {
+  TempDir dir;
+  check_built(dir, ellipsoid(0.035, 0.03, 0.028, -0.005, 0.01), 0.0015f);
+}
+
 TEST_CASE("model build: the scanned YCB apple's size from rendered views, within 2 mm") {
   const auto file = scene_test::shared_data() / "ycb_fruit" / "013_apple" / "013_apple_xyzrgba.pcd";
   if (!std::filesystem::exists(file)) {
@@ -199,7 +208,7 @@ TEST_CASE("model build: the scanned YCB apple's size from rendered views, within
 
 TEST_CASE("model build: bad configs and empty views are reported") {
   TempDir dir;
-  const auto config = write_views(dir, Cloud(), false);
+  const auto config = write_views(dir, Cloud(), 0.0003f, false);
   auto c = scene::read_model_build_config(config);
   REQUIRE_MESSAGE(c.ok(), c.message());
   auto model = scene::build_model(*c);

@@ -23,6 +23,8 @@
 //   icp: true                 # refine each view against the merged model (kept only when
 //                             # it halves the mean squared distance: round fruit let ICP slide)
 //   icp_max_distance: 0.005   # m
+//   smooth_radius: 0.005      # m, MLS (quadratic) over the merged views before measuring;
+//                             # several times the sensor's depth spread, 0 = off
 //   bottom_on_table: true     # the box reaches down to the table plane: the underside is
 //                             # cut off with the table and unseen from above
 //
@@ -60,6 +62,7 @@ struct ModelBuildConfig {
   Eigen::Vector3d object_hint = Eigen::Vector3d::Zero();
   bool icp = true;
   double icp_max_distance = 0.005;
+  double smooth_radius = 0.005;  // MLS radius over the merged views; 0 = no smoothing
   bool bottom_on_table = true;  // the box's bottom is the table plane the object stands on
   std::filesystem::path file;
 };
