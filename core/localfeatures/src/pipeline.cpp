@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numeric>
+#include <optional>
 #include <random>
 
 #include <Eigen/Geometry>
@@ -54,7 +56,7 @@ bool has_colour(const Cloud& cloud) {
 }
 
 void build_search(ModelFeatures& f, std::uint32_t seed) {
-  f.tree.setInputCloud(f.cloud);
+  f.points.build(*f.cloud);
   if (f.descriptors.rows() == 0) return;
   flann::Matrix<float> data(f.descriptors.values.data(), f.descriptors.rows(),
                             static_cast<std::size_t>(f.descriptors.dimension));
@@ -213,18 +215,25 @@ Eigen::Matrix4d refine(const Cloud& scene, const pcl::Indices& region, const Mod
                        const Eigen::Matrix4d& model_to_scene, const Options& o) {
   Eigen::Matrix4d T = model_to_scene.inverse();  // scene -> model
   const double max2 = o.icp_max_distance * o.icp_max_distance;
-  pcl::Indices nn(1);
-  std::vector<float> d2(1);
+  std::vector<float> queries;
+  std::vector<int> nn;
+  std::vector<float> d2;
   for (int it = 0; it < o.icp_iterations; ++it) {
-    std::vector<Eigen::Vector3d> from, to;
+    std::vector<Eigen::Vector3d> moved;
+    queries.clear();
     for (int i : region) {
       const Eigen::Vector3d p = (T * scene[i].getVector3fMap().cast<double>().homogeneous()).head<3>();
       if (!p.allFinite()) continue;  // a NaN scene point (the k-d tree asserts on it)
-      pcl::PointXYZRGBA q;
-      q.getVector3fMap() = p.cast<float>();
-      if (model.tree.nearestKSearch(q, 1, nn, d2) < 1 || d2[0] > max2) continue;
-      from.push_back(p);
-      to.push_back((*model.cloud)[nn[0]].getVector3fMap().cast<double>());
+      moved.push_back(p);
+      queries.insert(queries.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                     static_cast<float>(p.z())});
+    }
+    model.points.nearest(queries, nn, d2);
+    std::vector<Eigen::Vector3d> from, to;
+    for (std::size_t c = 0; c < moved.size(); ++c) {
+      if (nn[c] < 0 || d2[c] > max2) continue;
+      from.push_back(moved[c]);
+      to.push_back((*model.cloud)[nn[c]].getVector3fMap().cast<double>());
     }
     if (from.size() < 3) break;
     Eigen::Matrix3Xd a(3, from.size()), b(3, from.size());
@@ -244,34 +253,100 @@ Eigen::Matrix4d refine(const Cloud& scene, const pcl::Indices& region, const Mod
   return T.inverse();
 }
 
+// At most `count` of `points`, evenly strided (deterministic); all when count <= 0.
+pcl::Indices subsample(const pcl::Indices& points, int count) {
+  if (count <= 0 || static_cast<int>(points.size()) <= count) return points;
+  pcl::Indices out;
+  out.reserve(static_cast<std::size_t>(count));
+  const double step = static_cast<double>(points.size()) / count;
+  for (int k = 0; k < count; ++k) out.push_back(points[static_cast<std::size_t>(k * step)]);
+  return out;
+}
+
+// At most `per_region` keypoints in each region: descriptor and matching cost
+// then grows with the number of objects, not with their size or the resolution.
+pcl::Indices cap_per_region(const pcl::Indices& keypoints, const std::vector<int>& region_of,
+                            std::size_t regions, int per_region) {
+  std::vector<pcl::Indices> grouped(regions);
+  for (int k : keypoints)
+    if (region_of[k] >= 0) grouped[region_of[k]].push_back(k);
+  pcl::Indices out;
+  for (const auto& g : grouped) {
+    const auto kept = subsample(g, per_region);
+    out.insert(out.end(), kept.begin(), kept.end());
+  }
+  return out;
+}
+
+// Models ordered by how many of the free keypoints match them best (then by the
+// mean nearest descriptor distance), the first `count` of them (all when count <= 0).
+// No threshold decides here: a model whose descriptors match poorly everywhere
+// (colour under other light) is still tried when it is the closest.
+std::vector<std::size_t> rank_models(const std::vector<std::size_t>& region_keypoints,
+                                     const pcl::Indices& keypoints,
+                                     const std::vector<bool>& claimed,
+                                     const std::vector<float>& nearest, std::size_t n_models,
+                                     int count) {
+  std::vector<int> votes(n_models, 0);
+  std::vector<double> distance(n_models, 0.0);
+  int used = 0;
+  for (std::size_t q : region_keypoints) {
+    if (claimed[keypoints[q]]) continue;
+    const float* d = nearest.data() + q * n_models;
+    const std::size_t winner = static_cast<std::size_t>(std::min_element(d, d + n_models) - d);
+    if (d[winner] == std::numeric_limits<float>::max()) continue;
+    ++votes[winner];
+    ++used;
+    for (std::size_t m = 0; m < n_models; ++m) distance[m] += d[m];
+  }
+  std::vector<std::size_t> order(n_models);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return votes[a] != votes[b] ? votes[a] > votes[b] : distance[a] < distance[b];
+  });
+  if (count > 0 && static_cast<std::size_t>(count) < n_models && used > 0) order.resize(count);
+  return order;
+}
+
 struct Verdict {
   double support = 0, visible = 0, colour = 1, fitness = 0, rmse = 0, overlap = 0;
+  double score = 0;  // fitness weighed by the size prior: ranks hypotheses
   pcl::Indices supporting;  // region points explained by the model
 };
 
-Verdict verify(const Cloud& scene, const pcl::KdTreeFLANN<pcl::PointXYZRGBA>& scene_tree,
-               const pcl::Indices& region, const std::vector<bool>& claimed,
-               const ModelFeatures& model, const Eigen::Matrix4d& model_to_scene,
-               const Eigen::Vector3d& viewpoint, const Options& o) {
+Verdict verify(const Cloud& scene, const PointIndex& scene_points, const pcl::Indices& region,
+               const std::vector<bool>& claimed, const ModelFeatures& model,
+               const Eigen::Matrix4d& model_to_scene, const Eigen::Vector3d& viewpoint,
+               const Options& o, std::size_t model_stride = 1) {
   Verdict v;
   const double max2 = o.verify_distance * o.verify_distance;
   const Eigen::Matrix4d scene_to_model = model_to_scene.inverse();
   if (!model_to_scene.allFinite() || !scene_to_model.allFinite()) return v;
   const double scale = std::cbrt(model_to_scene.topLeftCorner<3, 3>().determinant());
-  pcl::Indices nn(1);
-  std::vector<float> d2(1);
-  double colour_sum = 0, err_sum = 0;
-  int claimed_support = 0;
+  std::vector<float> queries;
+  std::vector<int> nn;
+  std::vector<float> d2;
+  pcl::Indices asked;
   for (int i : region) {
-    pcl::PointXYZRGBA q;
-    q.getVector3fMap() =
+    const Eigen::Vector3f q =
         (scene_to_model * scene[i].getVector3fMap().cast<double>().homogeneous()).head<3>().cast<float>();
-    if (!q.getVector3fMap().allFinite() || model.tree.nearestKSearch(q, 1, nn, d2) < 1) continue;
-    const double d2_scene = d2[0] * scale * scale;
+    if (!q.allFinite()) continue;
+    asked.push_back(i);
+    queries.insert(queries.end(), {q.x(), q.y(), q.z()});
+  }
+  model.points.nearest(queries, nn, d2);
+  double err_sum = 0;
+  Eigen::Vector3d scene_rgb = Eigen::Vector3d::Zero(), model_rgb = Eigen::Vector3d::Zero();
+  int claimed_support = 0;
+  for (std::size_t c = 0; c < asked.size(); ++c) {
+    if (nn[c] < 0) continue;
+    const double d2_scene = d2[c] * scale * scale;
     if (d2_scene > max2) continue;
+    const int i = asked[c];
     v.supporting.push_back(i);
     err_sum += d2_scene;
-    colour_sum += (rgb_of(scene[i]) - rgb_of((*model.cloud)[nn[0]])).norm();
+    scene_rgb += rgb_of(scene[i]);
+    model_rgb += rgb_of((*model.cloud)[nn[c]]);
     claimed_support += claimed[i];
   }
   if (region.empty() || v.supporting.empty()) return v;
@@ -279,27 +354,39 @@ Verdict verify(const Cloud& scene, const pcl::KdTreeFLANN<pcl::PointXYZRGBA>& sc
   v.support = n / static_cast<double>(region.size());
   v.rmse = std::sqrt(err_sum / n);
   v.overlap = claimed_support / n;
-  if (model.coloured) v.colour = std::max(0.0, 1.0 - colour_sum / n / o.colour_tolerance);
+  // Chromaticity of the supporting points against that of their model partners:
+  // shading and exposure change brightness, much less the proportions of r, g, b.
+  if (model.coloured && scene_rgb.sum() > 0 && model_rgb.sum() > 0) {
+    const double apart = (scene_rgb / scene_rgb.sum() - model_rgb / model_rgb.sum()).norm();
+    v.colour = std::max(0.0, 1.0 - apart / o.colour_tolerance);
+  }
 
   // The model's points that face the camera should be seen.
   const Eigen::Matrix3d R = model_to_scene.topLeftCorner<3, 3>() / scale;
-  int facing = 0, seen = 0;
-  for (std::size_t m = 0; m < model.cloud->size(); ++m) {
+  queries.clear();
+  for (std::size_t m = 0; m < model.cloud->size(); m += model_stride) {
     const auto& nm = (*model.normals)[m];
     if (!std::isfinite(nm.normal_x)) continue;
     const Eigen::Vector3d w =
         (model_to_scene * (*model.cloud)[m].getVector3fMap().cast<double>().homogeneous()).head<3>();
     const Eigen::Vector3d normal = R * nm.getNormalVector3fMap().cast<double>();
     const Eigen::Vector3d to_eye = (viewpoint - w).normalized();
-    if (normal.dot(to_eye) < o.visible_min_cos) continue;
-    ++facing;
-    pcl::PointXYZRGBA q;
-    q.getVector3fMap() = w.cast<float>();
-    if (w.allFinite() && scene_tree.nearestKSearch(q, 1, nn, d2) >= 1 && d2[0] <= max2) ++seen;
+    if (!w.allFinite() || normal.dot(to_eye) < o.visible_min_cos) continue;
+    queries.insert(queries.end(), {static_cast<float>(w.x()), static_cast<float>(w.y()),
+                                   static_cast<float>(w.z())});
   }
+  scene_points.nearest(queries, nn, d2);
+  const std::size_t facing = nn.size();
+  const auto seen = std::count_if(d2.begin(), d2.end(), [&](float d) { return d <= max2; });
   v.visible = facing ? static_cast<double>(seen) / facing : 0.0;
   const double geometry = std::sqrt(v.support * v.visible);
   v.fitness = (1.0 - o.colour_weight) * geometry + o.colour_weight * v.colour;
+  // Models compete by fitness weighed by how usual the measured size is: a
+  // shrunken pear explains a lemon as well as a lemon does.
+  const double log_scale = std::log(scale);
+  v.score = o.scale_sigma > 0
+                ? v.fitness * std::exp(-log_scale * log_scale / (2.0 * o.scale_sigma * o.scale_sigma))
+                : v.fitness;
   return v;
 }
 
@@ -420,10 +507,14 @@ Result<Output> Pipeline::run(const Cloud& robot_cloud, const Eigen::Vector3d& vi
     normals = detail::estimate_normals(*scene, o.normal_radius, viewpoint.cast<float>(), false,
                                        o.threads);
   }
+  std::vector<int> region_of(scene->size(), -1);
+  for (std::size_t r = 0; r < regions.size(); ++r)
+    for (int i : regions[r]) region_of[i] = static_cast<int>(r);
   pcl::Indices keypoints;
   {
     StageTimer timer(t_keypoints);
-    keypoints = detail::detect_keypoints(*scene, *normals, regions, o);
+    keypoints = cap_per_region(detail::detect_keypoints(*scene, *normals, regions, o), region_of,
+                               regions.size(), o.max_region_keypoints);
   }
   detail::Descriptors descriptors;
   {
@@ -431,29 +522,28 @@ Result<Output> Pipeline::run(const Cloud& robot_cloud, const Eigen::Vector3d& vi
     descriptors = detail::describe(*scene, *normals, keypoints, o);
   }
   log_->debug("{} regions, {} points, {} keypoints with descriptors", regions.size(),
-               scene->size(), keypoints.size());
-  std::vector<int> region_of(scene->size(), -1);
-  for (std::size_t r = 0; r < regions.size(); ++r)
-    for (int i : regions[r]) region_of[i] = static_cast<int>(r);
+              scene->size(), keypoints.size());
 
-  // --- matching: correspondences per region and model
+  // --- matching: correspondences per region and model, and each keypoint's best model
+  const std::size_t n_models = features_.size();
   std::vector<std::vector<std::vector<Correspondence>>> corrs(
-      regions.size(), std::vector<std::vector<Correspondence>>(features_.size()));
+      regions.size(), std::vector<std::vector<Correspondence>>(n_models));
+  std::vector<float> nearest(keypoints.size() * n_models, std::numeric_limits<float>::max());
   if (descriptors.rows() > 0) {
     StageTimer timer(t_matching);
     flann::Matrix<float> query(descriptors.values.data(), descriptors.rows(),
                                static_cast<std::size_t>(descriptors.dimension));
-    const int k = o.match_neighbours;
     flann::SearchParams search(o.match_checks);
-    for (std::size_t m = 0; m < features_.size(); ++m) {
+    for (std::size_t m = 0; m < n_models; ++m) {
       const ModelFeatures& model = *features_[m];
-      const int kk = std::min<int>(k, static_cast<int>(model.descriptors.rows()));
+      const int kk = std::min<int>(o.match_neighbours, static_cast<int>(model.descriptors.rows()));
       std::vector<int> idx(query.rows * kk);
       std::vector<float> dist(query.rows * kk);
       flann::Matrix<int> idx_m(idx.data(), query.rows, kk);
       flann::Matrix<float> dist_m(dist.data(), query.rows, kk);
       model.index->knnSearch(query, idx_m, dist_m, kk, search);
       for (std::size_t q = 0; q < query.rows; ++q) {
+        if (idx_m[q][0] >= 0) nearest[q * n_models + m] = dist_m[q][0];
         for (int j = 0; j < kk; ++j) {
           if (idx_m[q][j] < 0 || dist_m[q][j] > o.match_distance) continue;
           const int r = region_of[keypoints[q]];
@@ -462,65 +552,104 @@ Result<Output> Pipeline::run(const Cloud& robot_cloud, const Eigen::Vector3d& vi
       }
     }
   }
+  std::vector<std::vector<std::size_t>> keypoints_of(regions.size());
+  for (std::size_t q = 0; q < keypoints.size(); ++q)
+    keypoints_of[region_of[keypoints[q]]].push_back(q);
 
-  // --- hypotheses, refinement, verification, per region
-  pcl::KdTreeFLANN<pcl::PointXYZRGBA> scene_tree;
-  scene_tree.setInputCloud(scene);
+  // --- hypotheses, refinement, verification, per region. Every hypothesis is
+  // refined and scored coarsely on a subsample; the best few are refined on all
+  // points and verified: cost per region is bounded by candidate_models x hypotheses.
+  PointIndex scene_points;
+  scene_points.build(*scene);
   std::vector<bool> claimed(scene->size(), false);
+  Options coarse = o;
+  coarse.icp_iterations = o.coarse_iterations;
   for (std::size_t r = 0; r < regions.size(); ++r) {
     const pcl::Indices& region = regions[r];
+    const pcl::Indices region_sample = subsample(region, o.coarse_points);
     bool found = false;
     for (int instance = 0; instance < o.max_instances; ++instance) {
       pcl::Indices free;
       for (int i : region)
         if (!claimed[i]) free.push_back(i);
-      if (free.size() < 10) break;
+      if (static_cast<int>(free.size()) < std::max(10, o.min_instance_points)) break;
+      const pcl::Indices free_sample = subsample(free, o.coarse_points);
+      std::vector<std::size_t> candidates;
+      {
+        StageTimer timer(t_matching);
+        candidates = rank_models(keypoints_of[r], keypoints, claimed, nearest, n_models,
+                                 o.candidate_models);
+      }
       struct Candidate {
         std::size_t model;
         Eigen::Matrix4d T;
         Verdict verdict;
       };
-      std::optional<Candidate> best;
-      for (std::size_t m = 0; m < features_.size(); ++m) {
+      std::vector<Candidate> rough;
+      for (std::size_t m : candidates) {
+        const ModelFeatures& model = *features_[m];
         std::vector<Correspondence> usable;
         for (const auto& c : corrs[r][m])
           if (!claimed[c.scene]) usable.push_back(c);
-        log_->debug("region {} ({} points) model '{}': {} correspondences", r, region.size(),
-                    models_[m].id, usable.size());
-        if (static_cast<int>(usable.size()) < std::max(3, o.min_correspondences)) continue;
         std::vector<Hypothesis> hypotheses;
         {
           StageTimer timer(t_hypotheses);
           const std::uint32_t seed =
               o.seed + 7919u * static_cast<std::uint32_t>(r) + 104729u * static_cast<std::uint32_t>(m) +
               15485863u * static_cast<std::uint32_t>(instance);
-          hypotheses = ransac(usable, *scene, *features_[m]->cloud, o, seed);
+          if (static_cast<int>(usable.size()) >= std::max(3, o.min_correspondences))
+            hypotheses = ransac(usable, *scene, *model.cloud, o, seed);
           if (o.upright_hypotheses > 0) {
-            auto upright = upright_poses(*scene, free, *features_[m]->cloud, viewpoint, o);
+            auto upright = upright_poses(*scene, free, *model.cloud, viewpoint, o);
             hypotheses.insert(hypotheses.end(), upright.begin(), upright.end());
           }
         }
+        log_->debug("region {} ({} free points) model '{}': {} correspondences, {} hypotheses", r,
+                    free.size(), models_[m].id, usable.size(), hypotheses.size());
+        const std::size_t model_stride =
+            std::max<std::size_t>(1, model.cloud->size() / std::max(1, 2 * o.coarse_points));
         for (const Hypothesis& h : hypotheses) {
           Eigen::Matrix4d T;
           {
             StageTimer timer(t_refine);
-            T = refine(*scene, free, *features_[m], h.T, o);
+            T = refine(*scene, free_sample, model, h.T, coarse);
           }
           StageTimer timer(t_verify);
-          Verdict v = verify(*scene, scene_tree, region, claimed, *features_[m], T, viewpoint, o);
-          log_->debug("region {} model '{}': {} of {} correspondences, support {:.2f}, visible "
-                      "{:.2f}, colour {:.2f}, fitness {:.2f}, overlap {:.2f}",
-                      r, models_[m].id, h.inliers, usable.size(), v.support, v.visible, v.colour,
-                      v.fitness, v.overlap);
-          if (v.visible < o.min_visible || v.fitness < o.min_fitness || v.overlap > o.max_overlap)
-            continue;
-          // Support is judged on the points still free, so a second instance counts.
-          const double free_support =
-              (v.support * static_cast<double>(region.size()) * (1.0 - v.overlap)) /
-              static_cast<double>(free.size());
-          if (free_support < o.min_support) continue;
-          if (!best || v.fitness > best->verdict.fitness) best = Candidate{m, T, std::move(v)};
+          rough.push_back({m, T,
+                           verify(*scene, scene_points, region_sample, claimed, model, T, viewpoint,
+                                  o, model_stride)});
         }
+      }
+      for (const auto& c : rough)
+        log_->trace("region {} coarse '{}': support {:.2f}, visible {:.2f}, colour {:.2f}, score {:.2f}, scale {:.2f}",
+                    r, models_[c.model].id, c.verdict.support, c.verdict.visible, c.verdict.colour,
+                    c.verdict.score, std::cbrt(c.T.topLeftCorner<3, 3>().determinant()));
+      std::stable_sort(rough.begin(), rough.end(), [](const Candidate& a, const Candidate& b) {
+        return a.verdict.score > b.verdict.score;
+      });
+      if (static_cast<int>(rough.size()) > o.refine_best) rough.resize(o.refine_best);
+      std::optional<Candidate> best;
+      for (const Candidate& c : rough) {
+        const ModelFeatures& model = *features_[c.model];
+        Eigen::Matrix4d T;
+        {
+          StageTimer timer(t_refine);
+          T = refine(*scene, free, model, c.T, o);
+        }
+        StageTimer timer(t_verify);
+        Verdict v = verify(*scene, scene_points, region, claimed, model, T, viewpoint, o);
+        log_->debug("region {} model '{}': support {:.2f}, visible {:.2f}, colour {:.2f}, "
+                    "fitness {:.2f}, score {:.2f} (coarse {:.2f}), overlap {:.2f}",
+                    r, models_[c.model].id, v.support, v.visible, v.colour, v.fitness, v.score,
+                    c.verdict.score, v.overlap);
+        if (v.visible < o.min_visible || v.fitness < o.min_fitness || v.overlap > o.max_overlap)
+          continue;
+        // Support is judged on the points still free, so a second instance counts.
+        const double free_support =
+            (v.support * static_cast<double>(region.size()) * (1.0 - v.overlap)) /
+            static_cast<double>(free.size());
+        if (free_support < o.min_support) continue;
+        if (!best || v.score > best->verdict.score) best = Candidate{c.model, T, std::move(v)};
       }
       if (!best) break;
       Detection d;

@@ -56,7 +56,8 @@ const std::vector<DoubleParam>& double_params() {
       {"min_visible", &Options::min_visible, 0.0, 1.0, "fraction of the model's camera-facing points seen"},
       {"visible_min_cos", &Options::visible_min_cos, -1.0, 1.0, "a model point faces the camera above this cosine"},
       {"colour_weight", &Options::colour_weight, 0.0, 1.0, "share of colour agreement in the fitness"},
-      {"colour_tolerance", &Options::colour_tolerance, 0.01, 1.8, "mean RGB distance (0..1 channels) that scores zero"},
+      {"colour_tolerance", &Options::colour_tolerance, 0.01, 1.5, "distance of mean chromaticities that scores zero colour agreement"},
+      {"scale_sigma", &Options::scale_sigma, 0.0, 10.0, "size prior: standard deviation of log(scale) when models compete; 0 = none"},
       {"min_fitness", &Options::min_fitness, 0.0, 1.0, "smallest fitness of an accepted object"},
       {"max_overlap", &Options::max_overlap, 0.0, 1.0, "largest share of a hypothesis' support already claimed"},
   };
@@ -70,9 +71,11 @@ const std::vector<IntParam>& int_params() {
       {"cluster_max_points", &Options::cluster_max_points, 1, 10000000, "largest region (full-resolution points)"},
       {"iss_min_neighbours", &Options::iss_min_neighbours, 1, 1000, "ISS minimum neighbours"},
       {"min_region_keypoints", &Options::min_region_keypoints, 0, 10000, "fewer ISS keypoints in a region: add uniform ones"},
+      {"max_region_keypoints", &Options::max_region_keypoints, 0, 100000, "keypoints described per region; 0 = all"},
       {"threads", &Options::threads, 1, 64, "OpenMP threads of normals, ISS and descriptors"},
       {"match_neighbours", &Options::match_neighbours, 1, 20, "model descriptors tried per scene descriptor"},
       {"match_checks", &Options::match_checks, 1, 100000, "k-d tree leaves visited per descriptor query"},
+      {"candidate_models", &Options::candidate_models, 0, 1000, "models tried per region, best matched first; 0 = all"},
       {"ransac_iterations", &Options::ransac_iterations, 1, 1000000, "RANSAC iterations per region and model"},
       {"min_correspondences", &Options::min_correspondences, 3, 10000, "fewer correspondences: model not tried"},
       {"min_inliers", &Options::min_inliers, 3, 10000, "smallest RANSAC consensus"},
@@ -80,6 +83,10 @@ const std::vector<IntParam>& int_params() {
       {"hypotheses", &Options::hypotheses, 1, 100, "distinct poses refined and verified per region and model"},
       {"max_instances", &Options::max_instances, 1, 100, "objects looked for in one region"},
       {"icp_iterations", &Options::icp_iterations, 0, 1000, "ICP iterations"},
+      {"min_instance_points", &Options::min_instance_points, 1, 100000, "fewer free voxelled points in a region: no further object"},
+      {"coarse_points", &Options::coarse_points, 0, 100000, "region points of the coarse ICP and score of every hypothesis; 0 = all"},
+      {"coarse_iterations", &Options::coarse_iterations, 0, 1000, "ICP iterations of the coarse pass"},
+      {"refine_best", &Options::refine_best, 1, 100, "best coarse hypotheses refined and verified fully"},
   };
   return table;
 }

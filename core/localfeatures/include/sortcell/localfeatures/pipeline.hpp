@@ -62,13 +62,15 @@ struct Options {
   int iss_min_neighbours = 5;
   double keypoint_spacing = 0.008;  // uniform keypoints (and the ISS fallback)
   int min_region_keypoints = 30;    // fewer ISS keypoints in a region: add uniform ones
+  int max_region_keypoints = 100;   // at most this many described per region (evenly chosen)
   double descriptor_radius = 0.03;
   int threads = 1;               // OpenMP threads of normals, ISS and descriptors
 
   // Matching: descriptors are L2-normalised, distances are squared.
   double match_distance = 0.5;
   int match_neighbours = 2;      // model descriptors tried per scene descriptor
-  int match_checks = 128;        // k-d tree leaves visited per query (approximation)
+  int match_checks = 32;         // k-d tree leaves visited per query (approximation)
+  int candidate_models = 0;      // models tried per region, best matched first; 0 = all
 
   // Hypotheses: correspondence RANSAC with polygon pre-rejection.
   int ransac_iterations = 2000;
@@ -80,6 +82,7 @@ struct Options {
   int hypotheses = 4;             // distinct poses refined and verified per region and model
   std::uint32_t seed = 7;
   int max_instances = 4;          // objects looked for in one cluster
+  int min_instance_points = 20;   // fewer free (voxelled) points left: no further instance
 
   // Refinement: ICP of the scene region onto the model.
   int icp_iterations = 30;
@@ -87,14 +90,20 @@ struct Options {
   bool estimate_scale = false;    // similarity ICP: measures the object's size
   double min_scale = 0.7;
   double max_scale = 1.4;
+  // Every hypothesis is first refined and scored on this many region points with
+  // this many ICP iterations; the `refine_best` best are refined and verified fully.
+  int coarse_points = 150;
+  int coarse_iterations = 10;
+  int refine_best = 2;
 
   // Verification.
   double verify_distance = 0.006;
   double min_support = 0.55;      // fraction of the region's points the model explains
   double min_visible = 0.40;      // fraction of the model's visible points found in the scene
   double visible_min_cos = 0.3;   // a model point faces the camera above this cosine
-  double colour_weight = 0.2;     // share of colour agreement in the fitness (coloured models)
-  double colour_tolerance = 0.35; // mean RGB distance (0..sqrt 3) that scores zero
+  double colour_weight = 0.4;     // share of colour agreement in the fitness (coloured models)
+  double colour_tolerance = 0.15; // distance of mean chromaticities (r, g, b)/(r+g+b) scoring zero
+  double scale_sigma = 0.25;      // size prior: spread of log(scale) among models' rivals; 0 = none
   double min_fitness = 0.5;
   double max_overlap = 0.3;       // a hypothesis whose support is claimed more than this loses
 };
