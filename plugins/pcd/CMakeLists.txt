@@ -5,7 +5,14 @@ if(SORTCELL_BUILD_TESTS)
   sortcell_add_contract_test(pcd.contract PLUGIN sortcell_plugin_pcd
     SOURCES tests/main.cpp tests/test_pcd_source.cpp
     LIBRARIES sortcell::scene)
+  # The independent renderer of the "rendered by an independent ray caster" case: the
+  # system's python3 first (Debian's python3-numpy and python3-open3d live there).
+  find_program(SORTCELL_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  find_program(SORTCELL_PYTHON3 NAMES python3)
   target_compile_definitions(pcd.contract PRIVATE
-    SORTCELL_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+    SORTCELL_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+    SORTCELL_PYTHON3="${SORTCELL_PYTHON3}"
+    SORTCELL_RAYCAST_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/tests/open3d_scene.py"
+    SORTCELL_RAYCAST_MESH="${PROJECT_SOURCE_DIR}/configs/assets/ycb/013_apple/mesh.ply")
   sortcell_target_defaults(pcd.contract)
 endif()

@@ -1,5 +1,8 @@
 // The generic and SceneSource contracts, and the pcd source's own behaviour, on the real plugin.
+#include <sys/wait.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 
@@ -221,4 +224,51 @@ TEST_CASE("pcd: a scene written by another tool (raw binary PCD, nested camera, 
   auto truth = sortcell::scene::read_semantic_map(dir / "truth.xml");
   REQUIRE_MESSAGE(truth.ok(), truth.message());
   CHECK(truth->objects.at(0).name == "apple");
+}
+
+// A whole scene from an independent renderer (open3d_scene.py: numpy ray casting of the
+// bundled apple mesh on a table, files written without PCL): every hit pixel loads, and in
+// the robot frame the points lie on the table or inside the apple's true box.
+TEST_CASE("pcd: a scene rendered by an independent ray caster (Python, numpy, Open3D)") {
+  TestEnvironment env;
+  const fs::path dir = env.root() / "raycast";
+  fs::create_directories(dir);
+  const std::string command = std::string(SORTCELL_PYTHON3) + " '" + SORTCELL_RAYCAST_SCRIPT +
+                              "' '" + SORTCELL_RAYCAST_MESH + "' '" + dir.string() + "'";
+  const int status = std::system(command.c_str());
+  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) == 77 ||
+      WEXITSTATUS(status) == 127) {
+    MESSAGE("python3 with numpy and Open3D missing, skipped: " << command);
+    return;
+  }
+  REQUIRE_MESSAGE(WEXITSTATUS(status) == 0, command);
+  std::size_t hits = 0, apple_hits = 0;
+  std::ifstream(dir / "hits.txt") >> hits >> apple_hits;
+  REQUIRE(apple_hits > 500);
+
+  auto source = open_source(env, "{path: '" + dir.string() + "'}");
+  auto f = source->grab();
+  REQUIRE_MESSAGE(f.ok(), f.message());
+  CHECK(f->cloud->width == 640);
+  CHECK(f->cloud->height == 480);
+  CHECK(sortcell::scene::count_finite(*f->cloud) == hits);
+  auto truth = sortcell::scene::read_semantic_map(dir / "truth.xml");
+  REQUIRE_MESSAGE(truth.ok(), truth.message());
+  const auto& apple = truth->objects.at(0);
+  const Eigen::Vector3d half = apple.extents / 2 + Eigen::Vector3d::Constant(0.004);
+  std::size_t on_table = 0, in_box = 0, red = 0;
+  for (const auto& p : *f->cloud) {
+    if (!std::isfinite(p.z)) continue;
+    const Eigen::Vector3d q = f->camera.T_robot_camera * p.getVector3fMap().cast<double>();
+    if (std::abs(q.z()) < 0.004) {
+      ++on_table;
+    } else if (((q - apple.pose.translation()).cwiseAbs() - half).maxCoeff() < 0) {
+      ++in_box;
+      red += p.r > p.g + 30;
+    }
+  }
+  MESSAGE(hits << " points: " << on_table << " on the table, " << in_box << " in the apple's box");
+  CHECK(on_table + in_box > 0.995 * static_cast<double>(hits));
+  CHECK(in_box > 0.9 * static_cast<double>(apple_hits));
+  CHECK(red > 0.8 * static_cast<double>(in_box));  // colour survived the float rgb, alpha 0
 }
