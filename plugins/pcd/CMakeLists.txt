@@ -12,7 +12,7 @@ if(SORTCELL_BUILD_TESTS)
   target_compile_definitions(pcd.contract PRIVATE
     SORTCELL_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
     SORTCELL_PYTHON3="${SORTCELL_PYTHON3}"
-    SORTCELL_RAYCAST_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/tests/open3d_scene.py"
+    SORTCELL_RAYCAST_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/tests/raycast_scene.py"
     SORTCELL_RAYCAST_MESH="${PROJECT_SOURCE_DIR}/configs/assets/ycb/013_apple/mesh.ply")
   sortcell_target_defaults(pcd.contract)
 endif()

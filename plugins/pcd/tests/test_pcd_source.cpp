@@ -226,7 +226,7 @@ TEST_CASE("pcd: a scene written by another tool (raw binary PCD, nested camera, 
   CHECK(truth->objects.at(0).name == "apple");
 }
 
-// A whole scene from an independent renderer (open3d_scene.py: numpy ray casting of the
+// A whole scene from an independent renderer (raycast_scene.py: numpy ray casting of the
 // bundled apple mesh on a table, files written without PCL): every hit pixel loads, and in
 // the robot frame the points lie on the table or inside the apple's true box.
 TEST_CASE("pcd: a scene rendered by an independent ray caster (Python, numpy, Open3D)") {

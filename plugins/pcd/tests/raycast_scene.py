@@ -6,7 +6,7 @@ and writes the files of DESIGN.md by hand (no PCL): scene.pcd (binary, organised
 with rgb a packed float and alpha 0, NaN where no ray hits), camera.yaml (nested 4x4),
 truth.xml, and hits.txt (pixels that hit anything, pixels that hit the mesh).
 
-usage: open3d_scene.py MESH.ply OUT_DIR
+usage: raycast_scene.py MESH.ply OUT_DIR
 exit 77 when numpy or Open3D is missing (the test is skipped then).
 """
 import sys
