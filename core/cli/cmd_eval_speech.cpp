@@ -7,10 +7,13 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iostream>
+#include <map>
 #include <random>
 #include <sstream>
 
@@ -25,16 +28,19 @@ namespace sortcell::cli {
 namespace {
 
 struct Voice {
-  std::string name;                // as reported
-  std::vector<std::string> argv;   // the program; "{text}" and "{out}" are replaced
+  std::string name;               // as reported
+  std::vector<std::string> argv;  // the program; "{text}" and "{out}" are replaced
 };
 
 // Speakers that differ in synthesiser, voice, speed and pitch.
 std::vector<Voice> all_voices() {
   return {
-      {"espeak-ng en-us s150 p50", {"espeak-ng", "-v", "en-us", "-s", "150", "-p", "50", "-w", "{out}", "{text}"}},
-      {"espeak-ng en-gb s175 p35", {"espeak-ng", "-v", "en-gb", "-s", "175", "-p", "35", "-w", "{out}", "{text}"}},
-      {"espeak-ng en-us+f3 s130 p70", {"espeak-ng", "-v", "en-us+f3", "-s", "130", "-p", "70", "-w", "{out}", "{text}"}},
+      {"espeak-ng en-us s150 p50",
+       {"espeak-ng", "-v", "en-us", "-s", "150", "-p", "50", "-w", "{out}", "{text}"}},
+      {"espeak-ng en-gb s175 p35",
+       {"espeak-ng", "-v", "en-gb", "-s", "175", "-p", "35", "-w", "{out}", "{text}"}},
+      {"espeak-ng en-us+f3 s130 p70",
+       {"espeak-ng", "-v", "en-us+f3", "-s", "130", "-p", "70", "-w", "{out}", "{text}"}},
       {"flite slt", {"flite", "-voice", "slt", "-t", "{text}", "-o", "{out}"}},
       {"flite rms", {"flite", "-voice", "rms", "-t", "{text}", "-o", "{out}"}},
       {"flite awb", {"flite", "-voice", "awb", "-t", "{text}", "-o", "{out}"}},
@@ -177,7 +183,10 @@ struct EvalOptions {
   std::string offdomain = kernel::default_config_path("speech/eval_offdomain.txt").string();
   std::string out = "eval-speech";
   std::vector<double> snrs = {20.0, 10.0};
-  std::vector<int> voices;  // indices into all_voices(); empty = all
+  std::vector<int> voices;    // indices into all_voices(); empty = all
+  std::string synth = "all";  // espeak | flite | all
+  std::size_t limit = 0;      // first N commands and off-domain sentences; 0 = all
+  std::string cache;          // synthesised WAVs, reused across runs; default OUT/cache
   bool quiet = false;
 };
 
@@ -186,8 +195,10 @@ struct Tally {
 };
 
 int evaluate(const EvalOptions& o) {
-  const auto commands = read_lines(o.commands);
-  const auto offdomain = read_lines(o.offdomain);
+  auto commands = read_lines(o.commands);
+  auto offdomain = read_lines(o.offdomain);
+  if (o.limit && commands.size() > o.limit) commands.resize(o.limit);
+  if (o.limit && offdomain.size() > o.limit) offdomain.resize(o.limit);
   if (commands.empty()) return user_error(o.commands + ": error: no commands to evaluate");
   auto nlu = understanding::Understanding::load(understanding::default_lexicon_dir());
   if (!nlu) return user_error(nlu.error());
@@ -198,7 +209,13 @@ int evaluate(const EvalOptions& o) {
   if (o.voices.empty()) voices = every;
   for (int v : o.voices)
     if (v >= 0 && std::size_t(v) < every.size()) voices.push_back(every[std::size_t(v)]);
+  std::erase_if(
+      voices, [&](const Voice& v) { return o.synth != "all" && v.argv[0].rfind(o.synth, 0) != 0; });
+  if (voices.empty()) return user_error("no voice left after --voice and --synth");
+  const std::filesystem::path cache =
+      o.cache.empty() ? std::filesystem::path(o.out) / "cache" : std::filesystem::path(o.cache);
   std::filesystem::create_directories(o.out);
+  std::filesystem::create_directories(cache);
 
   // Synthesise every sentence by every voice, clean and with noise; one script line each.
   struct Item {
@@ -206,35 +223,55 @@ int evaluate(const EvalOptions& o) {
     bool command = true;
   };
   std::vector<Item> items;
-  std::mt19937 rng(20240607);
   std::vector<std::string> conditions = {"clean"};
   for (double snr : o.snrs) conditions.push_back(std::to_string(int(snr)) + " dB");
+  std::size_t synthesised = 0, reused = 0;
   for (std::size_t v = 0; v < voices.size(); ++v) {
-    auto synth = [&](const std::string& text, std::size_t index, bool command) {
-      const std::string base = (std::filesystem::path(o.out) /
-                                ("v" + std::to_string(v) + (command ? "_c" : "_o") +
-                                 std::to_string(index))).string();
-      if (!run_program(voices[v].argv, text, base + ".wav"))
-        return user_error("could not run " + voices[v].argv[0] + " (apt-get install espeak-ng flite)");
+    auto synth = [&](const std::string& text, bool command) {
+      // The cache key is the program line and the text: the same speaker saying
+      // the same words is synthesised once across runs.
+      std::string key = text;
+      for (const auto& a : voices[v].argv) key += '\x1f' + a;
+      char name[32];
+      std::snprintf(name, sizeof name, "%016zx", std::hash<std::string>{}(key));
+      const std::string base = (cache / name).string();
+      if (std::filesystem::exists(base + ".wav")) {
+        ++reused;
+      } else {
+        const std::string partial = base + ".part.wav";
+        if (!run_program(voices[v].argv, text, partial))
+          return user_error("could not run " + voices[v].argv[0] +
+                            " (apt-get install espeak-ng flite)");
+        std::filesystem::rename(partial, base + ".wav");
+        ++synthesised;
+      }
       Pcm clean;
       if (!read_pcm(base + ".wav", clean)) return user_error(base + ".wav: error: unreadable WAV");
       items.push_back({text, voices[v].name + " | clean", base + ".wav", command});
+      // The noise of each utterance and level is seeded by both: reruns and
+      // subsets hear the same noise.
       for (double snr : o.snrs) {
         const std::string noisy = base + "_snr" + std::to_string(int(snr)) + ".wav";
-        write_pcm(noisy, with_noise(clean, snr, rng));
-        items.push_back({text, voices[v].name + " | " + std::to_string(int(snr)) + " dB", noisy, command});
+        std::mt19937 rng(std::uint32_t(std::hash<std::string>{}(key + std::to_string(snr))));
+        if (!write_pcm(noisy, with_noise(clean, snr, rng)))
+          return user_error(noisy + ": error: cannot write");
+        items.push_back(
+            {text, voices[v].name + " | " + std::to_string(int(snr)) + " dB", noisy, command});
       }
       return kExitDone;
     };
-    for (std::size_t i = 0; i < commands.size(); ++i)
-      if (int c = synth(commands[i], i, true); c != kExitDone) return c;
-    for (std::size_t i = 0; i < offdomain.size(); ++i)
-      if (int c = synth(offdomain[i], i, false); c != kExitDone) return c;
+    for (const auto& text : commands)
+      if (int c = synth(text, true); c != kExitDone) return c;
+    for (const auto& text : offdomain)
+      if (int c = synth(text, false); c != kExitDone) return c;
+    std::cerr << "eval-speech: " << voices[v].name << ": " << std::exchange(synthesised, 0)
+              << " synthesised, " << std::exchange(reused, 0) << " from the cache\n";
   }
   const auto script = std::filesystem::absolute(std::filesystem::path(o.out) / "script.txt");
   {
     std::ofstream s(script);
-    for (const auto& item : items) s << "wav: " << std::filesystem::absolute(item.wav).string() << '\n';
+    for (const auto& item : items)
+      s << "wav: " << std::filesystem::absolute(item.wav).string() << '\n';
   }
   kernel::CellOptions options;
   YAML::Node speech;
@@ -245,54 +282,71 @@ int evaluate(const EvalOptions& o) {
   auto sio = (*cell)->get<SpeechIO>("speech");
   if (!sio) return user_error(sio.error());
 
-  std::map<std::string, Tally> by_condition, commands_by_noise, offdomain_by_noise;
+  // Rows: each speaker, each synthesiser, all speakers; each at every noise level.
+  std::map<std::string, Tally> commands_by, offdomain_by;
+  std::vector<std::string> rows;
+  auto add_row = [&](const std::string& row) {
+    if (std::find(rows.begin(), rows.end(), row) == rows.end()) rows.push_back(row);
+  };
+  for (const auto& group : {std::string("speaker"), std::string("synth"), std::string("all")})
+    for (const auto& v : voices)
+      for (const auto& c : conditions)
+        add_row((group == "speaker" ? v.name
+                 : group == "synth" ? v.argv[0] + " (all voices)"
+                                    : std::string("all speakers")) +
+                " | " + c);
   std::ofstream log(std::filesystem::path(o.out) / "results.tsv");
-  log << "condition\tkind\tsaid\tstatus\tconfidence\theard\trule_acquired\n";
+  log << "condition\tkind\tsaid\tstatus\tconfidence\theard\trule_acquired\twav\n";
+  std::size_t done = 0;
   for (const auto& item : items) {
     auto u = (*sio)->listen();
+    ++done;
     if (!u) return user_error(u.error());
     const bool heard = u->status == Utterance::Status::Heard;
-    const std::string noise = item.condition.substr(item.condition.find("| ") + 2);
+    const std::string speaker = item.condition.substr(0, item.condition.find(" | "));
+    const std::string noise = item.condition.substr(item.condition.find(" | ") + 3);
+    const std::string synth = speaker.substr(0, speaker.find(' '));
+    std::vector<std::string> keys = {item.condition, synth + " (all voices) | " + noise,
+                                     "all speakers | " + noise};
     bool acquired = false;
     if (item.command) {
       const auto ref = words(item.text), hyp = words(heard ? u->text : "");
-      acquired = heard && same_rule(nlu->understand(u->text, "en"), nlu->understand(item.text, "en"));
-      for (Tally* t : {&by_condition[item.condition], &commands_by_noise[noise]}) {
-        ++t->n;
-        t->word_errors += edit_distance(ref, hyp);
-        t->ref_words += ref.size();
-        t->acquired += acquired;
-        t->rejected += !heard;
+      acquired =
+          heard && same_rule(nlu->understand(u->text, "en"), nlu->understand(item.text, "en"));
+      for (const auto& key : keys) {
+        Tally& t = commands_by[key];
+        ++t.n;
+        t.word_errors += edit_distance(ref, hyp);
+        t.ref_words += ref.size();
+        t.acquired += acquired;
+        t.rejected += !heard;
       }
     } else {
-      Tally& t = offdomain_by_noise[noise];
-      ++t.n;
-      t.rejected += !heard;
+      for (const auto& key : keys) {
+        Tally& t = offdomain_by[key];
+        ++t.n;
+        t.rejected += !heard;
+      }
     }
     log << item.condition << '\t' << (item.command ? "command" : "off-domain") << '\t' << item.text
         << '\t' << to_string(u->status) << '\t' << u->confidence << '\t' << u->text << '\t'
-        << (item.command ? (acquired ? "yes" : "no") : "-") << '\n';
+        << (item.command ? (acquired ? "yes" : "no") : "-") << '\t' << item.wav << '\n';
     if (!o.quiet)
-      std::cerr << item.condition << ": " << item.text << " -> " << to_string(u->status) << " "
-                << u->text << '\n';
+      std::cerr << '[' << done << '/' << items.size() << "] " << item.condition << ": " << item.text
+                << " -> " << to_string(u->status) << " " << u->text << '\n';
+    else if (done % 20 == 0 || done == items.size())
+      std::cerr << "eval-speech: " << done << '/' << items.size() << " decoded\n";
   }
 
   auto pct = [](std::size_t a, std::size_t b) { return b ? 100.0 * double(a) / double(b) : 0.0; };
-  std::printf("%-36s %5s %7s %10s %9s\n", "commands: voice | noise", "n", "WER %", "acquired %", "rejected %");
-  for (const auto& [name, t] : by_condition)
-    std::printf("%-36s %5zu %7.1f %10.1f %9.1f\n", name.c_str(), t.n, pct(t.word_errors, t.ref_words),
-                pct(t.acquired, t.n), pct(t.rejected, t.n));
-  for (const auto& c : conditions) {
-    const Tally& t = commands_by_noise[c];
-    std::printf("%-36s %5zu %7.1f %10.1f %9.1f\n", ("all voices | " + c).c_str(), t.n,
-                pct(t.word_errors, t.ref_words), pct(t.acquired, t.n), pct(t.rejected, t.n));
-  }
-  if (!offdomain.empty()) {
-    std::printf("\n%-36s %5s %9s\n", "off-domain: noise", "n", "rejected %");
-    for (const auto& c : conditions) {
-      const Tally& t = offdomain_by_noise[c];
-      std::printf("%-36s %5zu %9.1f\n", ("all voices | " + c).c_str(), t.n, pct(t.rejected, t.n));
-    }
+  std::printf("%-40s %5s %7s %10s %9s | %5s %10s\n", "speaker | noise", "cmds", "WER %",
+              "acquired %", "rejected %", "off", "rejected %");
+  for (const auto& row : rows) {
+    const Tally& c = commands_by[row];
+    const Tally& off = offdomain_by[row];
+    std::printf("%-40s %5zu %7.1f %10.1f %9.1f | %5zu %10.1f\n", row.c_str(), c.n,
+                pct(c.word_errors, c.ref_words), pct(c.acquired, c.n), pct(c.rejected, c.n), off.n,
+                pct(off.rejected, off.n));
   }
   std::printf("\nper-utterance results: %s\n",
               (std::filesystem::path(o.out) / "results.tsv").string().c_str());
@@ -303,11 +357,13 @@ int evaluate(const EvalOptions& o) {
 
 void add_eval_speech_command(CLI::App& root) {
   auto o = std::make_shared<EvalOptions>();
-  auto* cmd = root.add_subcommand(
-      "eval-speech", "Recognise synthesised commands (espeak-ng, flite; with noise): WER, rule acquisition, rejection");
+  auto* cmd = root.add_subcommand("eval-speech",
+                                  "Recognise synthesised commands (espeak-ng, flite; with noise): "
+                                  "WER, rule acquisition, rejection");
   cmd->add_option("--config", o->config, "Cell config whose speech plugin is evaluated")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--commands", o->commands, "Commands to speak, one a line")->check(CLI::ExistingFile);
+  cmd->add_option("--commands", o->commands, "Commands to speak, one a line")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--offdomain", o->offdomain, "Off-domain sentences that must be rejected")
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out, "Folder for the WAVs and results.tsv");
@@ -316,6 +372,11 @@ void add_eval_speech_command(CLI::App& root) {
   for (std::size_t i = 0; i < all_voices().size(); ++i)
     list += (i ? ", " : "") + std::to_string(i) + " " + all_voices()[i].name;
   cmd->add_option("--voice", o->voices, "Voices to use (default all): " + list);
+  cmd->add_option("--synth", o->synth, "Synthesisers to use")
+      ->check(CLI::IsMember({"espeak", "flite", "all"}));
+  cmd->add_option("--limit", o->limit, "Only the first N commands and N off-domain sentences");
+  cmd->add_option("--cache", o->cache,
+                  "Folder of synthesised WAVs kept across runs (default OUT/cache)");
   cmd->add_flag("--quiet", o->quiet, "Do not print each utterance on stderr");
   cmd->callback([o] { finish(evaluate(*o)); });
 }

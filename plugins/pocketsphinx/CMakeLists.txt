@@ -12,10 +12,12 @@ foreach(dir IN LISTS SPHINX_INCLUDE_DIRS)
 endforeach()
 pkg_check_modules(ESPEAK_NG REQUIRED IMPORTED_TARGET espeak-ng)
 pkg_check_modules(PULSE_SIMPLE REQUIRED IMPORTED_TARGET libpulse-simple)
+find_package(Threads REQUIRED)
 
 # The plugin's parts as a static library, so its tests reach them too.
 add_library(sortcell_speech_parts STATIC
   src/audio.cpp
+  src/capture.cpp
   src/decoder.cpp
   src/grammar.cpp
   src/voice.cpp)
@@ -23,7 +25,7 @@ target_include_directories(sortcell_speech_parts PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_include_directories(sortcell_speech_parts SYSTEM PRIVATE ${SPHINX_INCLUDES})
 target_link_libraries(sortcell_speech_parts
   PUBLIC sortcell::interfaces sortcell::understanding
-  PRIVATE ${SPHINX_LINK_LIBRARIES} PkgConfig::ESPEAK_NG PkgConfig::PULSE_SIMPLE)
+  PRIVATE ${SPHINX_LINK_LIBRARIES} PkgConfig::ESPEAK_NG PkgConfig::PULSE_SIMPLE Threads::Threads)
 set_target_properties(sortcell_speech_parts PROPERTIES CXX_VISIBILITY_PRESET hidden
                       VISIBILITY_INLINES_HIDDEN ON)
 sortcell_target_defaults(sortcell_speech_parts)

@@ -178,7 +178,8 @@ Status Decoder::set_grammar(const std::string& jsgf) {
 }
 
 Result<double> Decoder::run(ps_decoder_s* ps, const std::vector<std::int16_t>& samples,
-                            Hypothesis* words) {
+                            Hypothesis* words,
+                            const std::function<bool(const std::string&)>& accept) {
   if (ps_start_utt(ps) < 0) return make_error("PocketSphinx could not start an utterance");
   ps_process_raw(ps, samples.data(), samples.size(), FALSE, TRUE);
   ps_end_utt(ps);
@@ -199,18 +200,18 @@ Result<double> Decoder::run(ps_decoder_s* ps, const std::vector<std::int16_t>& s
   if (words) {
     words->frames = frames;
     words->text = hyp ? hyp : "";
-    words->nbest.clear();
-    if (!words->text.empty()) {
-      words->nbest.push_back(words->text);
+    words->accepted.clear();
+    if (!words->text.empty() && accept(words->text)) {
+      words->accepted = words->text;
+    } else if (!words->text.empty()) {
       ps_nbest_t* nb = ps_nbest(ps);
-      for (int n = 0; nb && n < options_.nbest * 4; ++n) {
+      for (int n = 0; nb && n < options_.nbest; ++n) {
         std::int32_t s = 0;
         const char* alt = ps_nbest_hyp(nb, &s);
-        std::string text = alt ? alt : "";
-        bool seen = text.empty();
-        for (const auto& t : words->nbest) seen = seen || t == text;
-        if (!seen) words->nbest.push_back(std::move(text));
-        if (int(words->nbest.size()) >= options_.nbest) break;
+        if (alt && *alt && words->text != alt && accept(alt)) {
+          words->accepted = alt;
+          break;
+        }
         nb = ps_nbest_next(nb);  // frees the iterator at the end
       }
       if (nb) ps_nbest_free(nb);
@@ -219,16 +220,17 @@ Result<double> Decoder::run(ps_decoder_s* ps, const std::vector<std::int16_t>& s
   return hyp && *hyp ? ascr / frames : -1e9;
 }
 
-Result<Hypothesis> Decoder::decode(const std::vector<std::int16_t>& samples) {
+Result<Hypothesis> Decoder::decode(const std::vector<std::int16_t>& samples,
+                                   const std::function<bool(const std::string&)>& accept) {
   if (!has_grammar_) return make_error("no grammar set");
   Hypothesis h;
   if (ps_set_search(ps_, kGrammarSearch) < 0) return make_error("grammar search lost");
-  auto g = run(ps_, samples, &h);
+  auto g = run(ps_, samples, &h, accept);
   if (!g) return g.error();
   h.grammar_ascr = *g;
   if (h.text.empty()) return h;
   if (ps_set_search(ps_, kLoopSearch) < 0) return make_error("word loop search lost");
-  auto loop = run(ps_, samples, nullptr);
+  auto loop = run(ps_, samples, nullptr, accept);
   if (!loop) return loop.error();
   h.loop_ascr = *loop;
   return h;

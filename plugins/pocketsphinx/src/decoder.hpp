@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,11 +28,11 @@ struct DecoderOptions {
 };
 
 struct Hypothesis {
-  std::string text;                // best grammar path, empty when none
-  std::vector<std::string> nbest;  // distinct alternatives, best first (text first)
-  int frames = 0;                  // 10 ms frames decoded
-  double grammar_ascr = 0.0;       // acoustic score per frame of the grammar path (log)
-  double loop_ascr = 0.0;          // the same for the free word loop
+  std::string text;           // best grammar path, empty when none
+  std::string accepted;       // the first of the n-best list that the caller accepts, or empty
+  int frames = 0;             // 10 ms frames decoded
+  double grammar_ascr = 0.0;  // acoustic score per frame of the grammar path (log)
+  double loop_ascr = 0.0;     // the same for the free word loop
   // How much worse the grammar's path fits than any sequence of words, per frame
   // (natural log). Both are word models, so a voice that fits the acoustic model
   // badly lowers both alike; speech outside the grammar raises the gap.
@@ -51,11 +52,16 @@ class Decoder {
   // names the problem when it is refused.
   Status set_grammar(const std::string& jsgf);
   // Decodes one utterance of 16 kHz samples with the grammar, then the word loop.
-  Result<Hypothesis> decode(const std::vector<std::int16_t>& samples);
+  // `accept` picks the hypothesis: the best path when it accepts it, else the
+  // first of the next n-best alternatives it accepts. The n-best search (A* over
+  // the lattice) costs more than the decoding itself, so it runs only then.
+  Result<Hypothesis> decode(const std::vector<std::int16_t>& samples,
+                            const std::function<bool(const std::string&)>& accept);
 
  private:
   Decoder() = default;
-  Result<double> run(ps_decoder_s* ps, const std::vector<std::int16_t>& samples, Hypothesis* words);
+  Result<double> run(ps_decoder_s* ps, const std::vector<std::int16_t>& samples, Hypothesis* words,
+                     const std::function<bool(const std::string&)>& accept);
 
   ps_decoder_s* ps_ = nullptr;  // two searches: the grammar and the word loop
   cmd_ln_s* config_ = nullptr;

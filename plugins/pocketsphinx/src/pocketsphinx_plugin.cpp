@@ -1,6 +1,8 @@
 // SpeechIO `pocketsphinx`: commands recognised by PocketSphinx with a grammar
 // generated from the lexicon and the scene; speech out with espeak-ng.
+#include <poll.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +11,7 @@
 #include <optional>
 
 #include "audio.hpp"
+#include "capture.hpp"
 #include "decoder.hpp"
 #include "grammar.hpp"
 #include "sortcell/speech_io.hpp"
@@ -37,7 +40,8 @@ class PocketSphinxSpeech final : public SpeechIO {
                      "16 kHz 16-bit mono on stdin) or a WAV/.raw file"),
         param_path("script", std::string(),
                    "user turns, one a line: 'wav: PATH' decodes that file, other lines are "
-                   "typed text; overrides input"),
+                   "typed text; a line starting 'while moving:' is said while the arm "
+                   "moves; overrides input"),
         param_path("model", std::string(kModel) + "/en-us", "PocketSphinx acoustic model folder"),
         param_path("dictionary", std::string(kModel) + "/cmudict-en-us.dict",
                    "pronunciation dictionary"),
@@ -129,6 +133,7 @@ class PocketSphinxSpeech final : public SpeechIO {
   }
 
   void on_shutdown() noexcept override {
+    capture_.reset();  // joins the capture thread before the microphone goes
     decoder_.reset();
     microphone_.reset();
   }
@@ -143,31 +148,33 @@ class PocketSphinxSpeech final : public SpeechIO {
   }
 
   Result<Utterance> do_listen() override {
-    if (script_path_.empty()) return listen_stream();
-    std::string line;
-    for (int n = script_line_ + 1; std::getline(script_, line); ++n) {
-      script_line_ = n;
-      line = trim(line);
-      if (line.empty() || line[0] == '#') continue;
-      if (line.rfind("wav:", 0) != 0) {  // a typed turn
-        Utterance typed;
-        typed.status = Utterance::Status::Heard;
-        typed.text = line;
-        typed.confidence = 1.0;
-        typed.language = understanding_.understand(line).language;
-        return typed;
-      }
-      std::filesystem::path file = trim(line.substr(4));
-      if (file.is_relative()) file = script_path_.parent_path() / file;
-      auto audio = speech::read_audio(file);
-      if (!audio)
-        return make_error(Diagnostic{script_path_.string(), n, 1, audio.message()}.format());
-      const Audio clip = speech::resample(*audio, speech::kDecoderRate);
-      return recognise(speech::speech_span(clip, vad_));
+    if (script_path_.empty()) return live() ? listen_live() : listen_stream();
+    auto line = next_script_line();
+    if (!line) {
+      Utterance closed;
+      closed.status = Utterance::Status::Closed;
+      return closed;
     }
-    Utterance closed;
-    closed.status = Utterance::Status::Closed;
-    return closed;
+    if (line->text.rfind(kWhileMoving, 0) == 0)
+      line->text = trim(line->text.substr(kWhileMoving.size()));
+    return script_turn(*line);
+  }
+
+  // What was said while the arm moves: a script's next line when it is marked
+  // "while moving:"; from a live source, an utterance the capture thread has
+  // finished. A file input has no time of its own: nothing is said meanwhile.
+  Result<Utterance> do_poll() override {
+    if (!script_path_.empty()) {
+      if (!lookahead_) lookahead_ = next_script_line();
+      if (!lookahead_ || lookahead_->text.rfind(kWhileMoving, 0) != 0) return Utterance{};
+      return do_listen();
+    }
+    if (!live()) return Utterance{};
+    if (auto st = start_capture(); !st) return st.error();
+    auto captured = capture_->take();
+    if (!captured) return captured.error();
+    if (captured->kind != speech::Captured::Kind::Utterance) return Utterance{};
+    return recognise(captured->samples);
   }
 
   Status do_say(const std::string& text, const std::string& language) override {
@@ -200,22 +207,102 @@ class PocketSphinxSpeech final : public SpeechIO {
     return decoder_->set_grammar(grammar.jsgf);
   }
 
-  // Reads up to `count` samples from the configured stream; 0 at its end.
-  Result<std::size_t> read_chunk(std::int16_t* out, std::size_t count) {
+  struct ScriptLine {
+    std::string text;
+    int number = 0;
+  };
+  // The next turn of the script: a non-empty line that is not a # comment.
+  std::optional<ScriptLine> next_script_line() {
+    if (lookahead_) return std::exchange(lookahead_, std::nullopt);
+    std::string line;
+    for (int n = script_line_ + 1; std::getline(script_, line); ++n) {
+      script_line_ = n;
+      line = trim(line);
+      if (!line.empty() && line[0] != '#') return ScriptLine{line, n};
+    }
+    return std::nullopt;
+  }
+
+  // `wav: PATH` is decoded from that file; any other line is a typed turn.
+  Result<Utterance> script_turn(const ScriptLine& line) {
+    if (line.text.rfind("wav:", 0) != 0) {
+      Utterance typed;
+      typed.status = Utterance::Status::Heard;
+      typed.text = line.text;
+      typed.confidence = 1.0;
+      typed.language = understanding_.understand(line.text).language;
+      return typed;
+    }
+    std::filesystem::path file = trim(line.text.substr(4));
+    if (file.is_relative()) file = script_path_.parent_path() / file;
+    auto audio = speech::read_audio(file);
+    if (!audio)
+      return make_error(
+          Diagnostic{script_path_.string(), line.number, 1, audio.message()}.format());
+    const Audio clip = speech::resample(*audio, speech::kDecoderRate);
+    return recognise(speech::speech_span(clip, vad_));
+  }
+
+  // The capture device and stdin are live: they go on while the arm moves.
+  bool live() const { return input_ == "device" || input_ == "-"; }
+
+  Status start_capture() {
+    if (capture_) return {};
+    if (input_ == "device" && !microphone_) {
+      auto mic = speech::Microphone::open();
+      if (!mic) return mic.error();
+      microphone_ = std::move(*mic);
+    }
+    speech::Source source;
     if (input_ == "device") {
-      if (!microphone_) {
-        auto mic = speech::Microphone::open();
-        if (!mic) return mic.error();
-        microphone_ = std::move(*mic);
-      }
-      auto st = microphone_->read(out, count);
-      if (!st) return st.error();
-      return count;
+      source = [mic = microphone_.get()](std::int16_t* out,
+                                         std::size_t count) -> Result<speech::Chunk> {
+        if (auto st = mic->read(out, count); !st) return st.error();
+        return speech::Chunk{count, false};
+      };
+    } else {
+      source = read_stdin;
     }
-    if (input_ == "-") {
-      std::cin.read(reinterpret_cast<char*>(out), std::streamsize(count * 2));
-      return std::size_t(std::cin.gcount() / 2);
+    capture_ = std::make_unique<speech::Capture>(std::move(source), vad_);
+    return {};
+  }
+
+  // Raw 16-bit samples from stdin, waiting at most 100 ms so that a stop is noticed.
+  static Result<speech::Chunk> read_stdin(std::int16_t* out, std::size_t count) {
+    pollfd in{STDIN_FILENO, POLLIN, 0};
+    if (::poll(&in, 1, 100) <= 0) return speech::Chunk{};
+    const ssize_t n = ::read(STDIN_FILENO, out, count * 2);
+    if (n <= 0) return speech::Chunk{0, true};
+    // An odd byte count leaves half a sample: read its other half now.
+    if (n % 2 && ::read(STDIN_FILENO, reinterpret_cast<char*>(out) + n, 1) != 1)
+      return speech::Chunk{std::size_t(n / 2), true};
+    return speech::Chunk{std::size_t((n + 1) / 2), false};
+  }
+
+  Result<Utterance> listen_live() {
+    Utterance quiet;
+    if (auto st = start_capture(); !st) return st.error();
+    auto captured = capture_->wait(timeout_, [&] { return context().stopping(); });
+    if (!captured) return captured.error();
+    switch (captured->kind) {
+      case speech::Captured::Kind::Utterance:
+        returned_any_ = true;
+        return recognise(captured->samples);
+      case speech::Captured::Kind::Ended:
+        if (!returned_any_) {  // a stream without speech: say so once
+          returned_any_ = true;
+          return quiet;
+        }
+        quiet.status = Utterance::Status::Closed;
+        return quiet;
+      case speech::Captured::Kind::Nothing:
+        break;
     }
+    return quiet;  // silence until the timeout (or a stop)
+  }
+
+  // Reads up to `count` samples from the input file; 0 at its end.
+  std::size_t read_file_chunk(std::int16_t* out, std::size_t count) {
     const std::size_t n = std::min(count, file_audio_.samples.size() - file_pos_);
     std::copy_n(file_audio_.samples.begin() + std::ptrdiff_t(file_pos_), n, out);
     file_pos_ += n;
@@ -232,9 +319,8 @@ class PocketSphinxSpeech final : public SpeechIO {
     std::vector<std::int16_t> chunk(speech::kDecoderRate / 10);  // 100 ms
     double heard_for = 0.0;
     while (!context().stopping()) {
-      auto n = read_chunk(chunk.data(), chunk.size());
-      if (!n) return n.error();
-      if (*n == 0) {
+      const std::size_t n = read_file_chunk(chunk.data(), chunk.size());
+      if (n == 0) {
         stream_ended_ = true;
         if (vad.flush()) return recognise(vad.take());
         if (!returned_any_) {  // a recording without speech: say so once
@@ -244,11 +330,11 @@ class PocketSphinxSpeech final : public SpeechIO {
         quiet.status = Utterance::Status::Closed;
         return quiet;
       }
-      if (vad.feed(chunk.data(), *n)) {
+      if (vad.feed(chunk.data(), n)) {
         returned_any_ = true;
         return recognise(vad.take());
       }
-      heard_for += double(*n) / speech::kDecoderRate;
+      heard_for += double(n) / speech::kDecoderRate;
       if (!vad.in_speech() && heard_for >= timeout_) break;
     }
     return quiet;  // silence until the timeout (or a stop)
@@ -258,7 +344,10 @@ class PocketSphinxSpeech final : public SpeechIO {
     Utterance u;
     u.language = "en";
     if (samples.empty()) return u;  // Silence
-    auto h = decoder_->decode(samples);
+    // The first hypothesis the parser makes sense of (the grammar allows fragments).
+    auto h = decoder_->decode(samples, [&](const std::string& text) {
+      return understanding_.understand(text, "en").intent != Intent::Unknown;
+    });
     if (!h) return h.error();
     u.status = Utterance::Status::Rejected;
     if (h->text.empty()) {
@@ -268,13 +357,8 @@ class PocketSphinxSpeech final : public SpeechIO {
     // Confidence from how much worse the grammar fits the sound than free words.
     const double gap = h->gap();
     u.confidence = 1.0 / (1.0 + std::exp((gap - reject_gap_) / gap_scale_));
-    // The first hypothesis the parser makes sense of (the grammar allows fragments).
     std::optional<std::string> best;
-    for (const auto& alt : h->nbest)
-      if (understanding_.understand(alt, "en").intent != Intent::Unknown) {
-        best = alt;
-        break;
-      }
+    if (!h->accepted.empty()) best = h->accepted;
     log().debug("heard '{}' (best path '{}'), gap {:.3f}/frame, confidence {:.2f}",
                 best.value_or("?"), h->text, gap, u.confidence);
     if (gap > reject_gap_ || !best) return u;
@@ -294,14 +378,18 @@ class PocketSphinxSpeech final : public SpeechIO {
   speech::VoiceSettings voice_en_, voice_zh_;
   int said_ = 0;
 
+  static constexpr std::string_view kWhileMoving = "while moving:";
   std::filesystem::path script_path_;
   std::ifstream script_;
   int script_line_ = 0;
+  std::optional<ScriptLine> lookahead_;
   std::string input_ = "device";
   Audio file_audio_;
   std::size_t file_pos_ = 0;
   bool stream_ended_ = false, returned_any_ = false;
   std::unique_ptr<speech::Microphone> microphone_;
+  std::unique_ptr<speech::Capture>
+      capture_;  // the live source's thread, from the first listen/poll
 };
 
 }  // namespace

@@ -163,3 +163,31 @@ TEST_CASE("pocketsphinx: say() writes numbered WAV files without an audio device
     CHECK(wav->seconds() > 0.5);
   }
 }
+
+TEST_CASE("pocketsphinx: poll() takes the script's next line only when it is said while moving") {
+  TestEnvironment env;
+  std::ofstream(env.root() / "script.txt") << "put all red apples in the left basket\n"
+                                           << "# a comment\n"
+                                           << "while moving: stop\n"
+                                           << "what do you see\n";
+  auto lib = conformance::open_library(SORTCELL_TEST_PLUGIN);
+  auto s = conformance::configured<SpeechIO>(
+      *lib, env, "{script: script.txt, " + base_params(env.root()) + "}", env.root());
+  auto quiet = s->poll();  // the first line is said at the prompt, not while moving
+  REQUIRE(quiet.ok());
+  CHECK(quiet->status == Utterance::Status::Silence);
+  auto first = s->listen();
+  REQUIRE(first.ok());
+  CHECK(first->text == "put all red apples in the left basket");
+  auto stop = s->poll();
+  REQUIRE(stop.ok());
+  CHECK(stop->status == Utterance::Status::Heard);
+  CHECK(stop->text == "stop");
+  auto nothing = s->poll();
+  REQUIRE(nothing.ok());
+  CHECK(nothing->status == Utterance::Status::Silence);
+  auto last = s->listen();
+  REQUIRE(last.ok());
+  CHECK(last->text == "what do you see");
+  CHECK(s->listen()->status == Utterance::Status::Closed);
+}

@@ -8,8 +8,10 @@
 #include <numbers>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "audio.hpp"
+#include "capture.hpp"
 #include "decoder.hpp"
 #include "grammar.hpp"
 #include "sortcell/understanding/lexicon.hpp"
@@ -124,6 +126,62 @@ TEST_CASE("the VAD finds speech-like sound between silences, and nothing in nois
   CHECK(utterances == 2);
 }
 
+TEST_CASE("the capture thread keeps utterances until asked, and gives up after the timeout") {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 30.0);
+  auto quiet = [&](double s) {
+    Audio a;
+    a.samples.resize(std::size_t(s * 16000));
+    for (auto& x : a.samples) x = std::int16_t(noise(rng));
+    return a;
+  };
+  const Audio two = concat({quiet(0.5), tone(300.0, 0.5, 16000), quiet(1.0),
+                            tone(500.0, 0.5, 16000), quiet(1.0)});
+  std::size_t pos = 0;  // read by the capture thread only
+  Capture capture(
+      [&](std::int16_t* out, std::size_t count) -> Result<Chunk> {
+        const std::size_t n = std::min(count, two.samples.size() - pos);
+        std::copy_n(two.samples.begin() + std::ptrdiff_t(pos), n, out);
+        pos += n;
+        return Chunk{n, n == 0};
+      },
+      VadOptions{});
+  auto first = capture.wait(8.0, [] { return false; });
+  REQUIRE(first.ok());
+  CHECK(first->kind == Captured::Kind::Utterance);
+  CHECK(first->samples.size() > 8000);
+  // take() never waits: ask until the thread has the second one (or has ended).
+  Result<Captured> second = Captured{};
+  while (second.ok() && second->kind == Captured::Kind::Nothing) {
+    second = capture.take();
+    std::this_thread::yield();
+  }
+  REQUIRE(second.ok());
+  CHECK(second->kind == Captured::Kind::Utterance);
+  auto end = capture.wait(8.0, [] { return false; });
+  REQUIRE(end.ok());
+  CHECK(end->kind == Captured::Kind::Ended);
+
+  // An endless quiet source: wait() gives up after 0.5 s of audio; the
+  // destructor stops the thread.
+  Capture endless(
+      [&](std::int16_t* out, std::size_t count) -> Result<Chunk> {
+        std::fill_n(out, count, std::int16_t(0));
+        return Chunk{count, false};
+      },
+      VadOptions{});
+  auto nothing = endless.wait(0.5, [] { return false; });
+  REQUIRE(nothing.ok());
+  CHECK(nothing->kind == Captured::Kind::Nothing);
+  // A failing source: its error comes out once, then the end.
+  Capture failing([](std::int16_t*, std::size_t) -> Result<Chunk> { return make_error("no mic"); },
+                  VadOptions{});
+  auto failed = failing.wait(8.0, [] { return false; });
+  REQUIRE_FALSE(failed.ok());
+  CHECK(failed.message() == "no mic");
+  CHECK(failing.take()->kind == Captured::Kind::Ended);
+}
+
 TEST_CASE("the grammar holds the lexicon's words, weights the scene, and leaves out unpronounceable words") {
   auto lexicon = understanding::load_lexicon(SORTCELL_LEXICON_DIR "/en.yaml");
   REQUIRE_MESSAGE(lexicon.ok(), (lexicon.ok() ? "" : lexicon.message()));
@@ -168,12 +226,19 @@ TEST_CASE("PocketSphinx's own test utterance decodes as 'go forward ten meters' 
   REQUIRE((*decoder)->set_grammar(jsgf.str()).ok());
   auto audio = read_audio(raw);
   REQUIRE(audio.ok());
-  auto h = (*decoder)->decode(audio->samples);
+  auto h = (*decoder)->decode(audio->samples, [](const std::string&) { return true; });
   REQUIRE(h.ok());
   CHECK(h->text == "go forward ten meters");
+  CHECK(h->accepted == h->text);
   CHECK(h->frames > 200);
   // The words fit the sound about as well as free phones do.
   CHECK(h->gap() < 0.5);
+  // When the caller refuses the best path, an n-best alternative is offered.
+  auto other = (*decoder)->decode(
+      audio->samples, [](const std::string& t) { return t.find("forward") == std::string::npos; });
+  REQUIRE(other.ok());
+  CHECK(other->text == "go forward ten meters");
+  CHECK(other->accepted.find("forward") == std::string::npos);
 }
 
 TEST_CASE("espeak-ng speaks English and Mandarin without an audio device") {

@@ -80,3 +80,39 @@ TEST_CASE("the paper's dialogue from espeak-ng WAVs sorts three red apples left,
   // The robot's words were spoken to WAV files.
   CHECK(std::filesystem::exists(dir.path / "said" / "say_0001.wav"));
 }
+
+TEST_CASE("a stop spoken while the arm moves (an espeak-ng WAV, polled) halts the round") {
+  TempDir dir;
+  // "stop sorting": espeak-ng's bare "stop" at this voice is rejected as not
+  // understood (docs/speech.md, known failures), which would test nothing here.
+  const std::vector<std::pair<std::string, std::string>> turns = {
+      {"place.wav", "place all red apples in the left basket"}, {"stop.wav", "stop sorting"}};
+  for (const auto& [name, text] : turns) {
+    auto audio = speech::synthesise(text, speech::VoiceSettings{"en-us", 150, 50});
+    REQUIRE_MESSAGE(audio.ok(), (audio.ok() ? "" : audio.message()));
+    REQUIRE(speech::write_wav(dir.path / name, *audio).ok());
+  }
+  std::ofstream(dir.path / "stop.txt") << "wav: place.wav\nwhile moving: wav: stop.wav\n";
+  auto config = kernel::load_cell_config(kSource / "configs/fruit_cell_speech.yaml");
+  REQUIRE(config.ok());
+  kernel::CellOptions options;
+  options.state_dir = dir.path / "state";
+  YAML::Node speech;
+  speech["script"] = (dir.path / "stop.txt").string();
+  speech["speak_to"] = "wav";
+  speech["wav_out"] = (dir.path / "said").string();
+  options.param_overrides["speech"] = speech;
+  auto cell = kernel::Cell::open(*config, options);
+  REQUIRE_MESSAGE(cell.ok(), (cell.ok() ? "" : cell.message()));
+  REQUIRE(kernel::Session::reset_world(**cell, kSource / "configs/worlds/paper.yaml").ok());
+  kernel::Session session(**cell, kernel::SessionOptions{});
+  auto report = session.run();
+  REQUIRE_MESSAGE(report.ok(), (report.ok() ? "" : report.message()));
+  INFO(report->to_json());
+  REQUIRE(report->transcript.size() >= 2);
+  CHECK(report->transcript[report->transcript.size() - 2].speaker == "user");
+  CHECK(report->transcript[report->transcript.size() - 2].text.find("stop") != std::string::npos);
+  CHECK(report->transcript.back().text == "Okay, I stop.");
+  CHECK(report->picks < 3);  // the round did not finish
+  CHECK(report->faults.empty());
+}
