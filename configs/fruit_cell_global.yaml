@@ -23,8 +23,8 @@ plugins:
     plugin: global
     params:
       models: models/fruit
-      descriptor: vfh        # none, vfh, cvfh or esf
-      icp: asymmetric        # ICP refinement for banana, pear and other non-symmetric models
+      descriptor: none       # none, vfh, cvfh or esf (none: size and colour decide; docs/recognition.md)
+      icp: all               # fit every model to its cluster by ICP (asymmetric: banana, pear only)
   speech: {plugin: text}
   rule_matcher: {plugin: topic-tree}
   language: {plugin: robot-language}

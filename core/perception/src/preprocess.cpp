@@ -103,22 +103,25 @@ Indices crop(const Cloud& cloud, const WorkArea& area) {
 Result<Plane> fit_plane(const Cloud& cloud, const Indices& indices, const PlaneOptions& options) {
   if (indices.size() < 3) return make_error("too few points to fit a table plane");
   std::mt19937 rng(options.seed);
-  // Hypotheses are scored on at most 4000 points; the winner is refined on all.
-  // A partial Fisher-Yates shuffle: only the 4000 drawn need moving.
-  Indices sample = indices;
-  if (sample.size() > 4000) {
-    for (std::size_t i = 0; i < 4000; ++i) {
-      std::uniform_int_distribution<std::size_t> rest(i, sample.size() - 1);
-      std::swap(sample[i], sample[rest(rng)]);
-    }
+  // Hypotheses are scored on at most 4000 points drawn at random (with
+  // replacement: no copy of a whole frame's indices); the winner is refined on more.
+  Indices sample;
+  if (indices.size() > 4000) {
+    std::uniform_int_distribution<std::size_t> any(0, indices.size() - 1);
     sample.resize(4000);
+    for (auto& i : sample) i = indices[any(rng)];
+  } else {
+    sample = indices;
   }
   const Eigen::Vector3d axis = options.axis.normalized();
   const double cos_tilt = std::cos(options.max_tilt_deg * M_PI / 180.0);
   std::uniform_int_distribution<std::size_t> pick(0, sample.size() - 1);
   Eigen::Vector4d best(0, 0, 1, 0);
   std::size_t best_count = 0;
-  for (int it = 0; it < options.max_iterations; ++it) {
+  // Adaptive RANSAC: with inlier fraction w, one draw is all inliers with probability
+  // w^3, so log(1 - p) / log(1 - w^3) draws find such a triple with probability p.
+  double needed = options.max_iterations;
+  for (int it = 0; it < options.max_iterations && it < needed; ++it) {
     const Eigen::Vector3d a = pos(cloud[sample[pick(rng)]]);
     const Eigen::Vector3d b = pos(cloud[sample[pick(rng)]]);
     const Eigen::Vector3d c = pos(cloud[sample[pick(rng)]]);
@@ -134,6 +137,10 @@ Result<Plane> fit_plane(const Cloud& cloud, const Indices& indices, const PlaneO
     if (count > best_count) {
       best_count = count;
       best << n, d;
+      const double w = static_cast<double>(count) / sample.size();
+      const double p = std::clamp(options.success_probability, 0.0, 1.0);
+      if (p < 1.0 && w > 0.0)
+        needed = w >= 1.0 ? 1.0 : std::log(1.0 - p) / std::log(1.0 - w * w * w);
     }
   }
   if (best_count < 3) return make_error("no table plane found");

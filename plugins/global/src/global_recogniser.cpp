@@ -54,7 +54,7 @@ class GlobalRecogniser final : public Recogniser {
         param_int("cluster_pixel_radius", 2, 1, 8, "organised clustering neighbourhood (pixels)"),
         param_int("min_cluster_points", 40, 3, 1000000, "smaller clusters are noise"),
         param_int("max_cluster_points", 200000, 10, 10000000, "larger clusters are dropped"),
-        param_string("descriptor", "vfh", "global shape descriptor",
+        param_string("descriptor", "none", "global shape descriptor (none: size and colour only)",
                      {"none", "vfh", "cvfh", "esf"}),
         param_double("descriptor_voxel", 0.005, 0.001, 0.05,
                      "down-sampling before the descriptor (m)"),
@@ -72,12 +72,21 @@ class GlobalRecogniser final : public Recogniser {
         param_doubles("scales", {0.8, 0.9, 1.0, 1.1, 1.2}, "model sizes the views stand for"),
         param_int("max_split", 4, 1, 8,
                   "most objects a cluster is split into when it matches nothing"),
-        param_string("icp", "asymmetric", "which models get ICP refinement",
+        param_string("icp", "all", "which models get their pose fitted by ICP",
                      {"none", "asymmetric", "all"}),
         param_int("icp_iterations", 15, 1, 200, "ICP iterations"),
+        param_int("icp_points", 100, 10, 100000, "cluster points (evenly spread) the ICP fits"),
         param_double("icp_max_distance", 0.01, 0.001, 0.1, "ICP correspondence distance (m)"),
         param_double("icp_min_inliers", 0.6, 0.0, 1.0,
                      "refined objects with fewer cluster points near the model are unknown"),
+        param_double("free_space_tolerance", 0.01, 0.001, 0.1,
+                     "a fitted model point is contradicted where the sensor saw this far behind "
+                     "it (m)"),
+        param_double("free_space_margin", 0.005, 0.0, 0.05,
+                     "image neighbourhood (m at the point's depth) that must all see farther"),
+        param_double("max_free_space_violation", 0.15, 0.0, 1.0,
+                     "objects with a larger fraction of contradicted model points are unknown; "
+                     "0 = no check"),
         param_int("seed", 42, 0, 1 << 30, "RANSAC seed"),
     };
   }
@@ -101,8 +110,12 @@ class GlobalRecogniser final : public Recogniser {
     max_split_ = static_cast<int>(p.get_int("max_split"));
     icp_mode_ = p.get_string("icp");
     icp_.iterations = static_cast<int>(p.get_int("icp_iterations"));
+    icp_points_ = static_cast<std::size_t>(p.get_int("icp_points"));
     icp_.max_distance = p.get_double("icp_max_distance");
     icp_min_inliers_ = p.get_double("icp_min_inliers");
+    free_space_tolerance_ = p.get_double("free_space_tolerance");
+    free_space_margin_ = p.get_double("free_space_margin");
+    max_free_space_violation_ = p.get_double("max_free_space_violation");
     auto kind = parse_descriptor(p.get_string("descriptor"));
     if (!kind) return kind.error();
     measure_.descriptor.kind = *kind;
@@ -176,7 +189,7 @@ class GlobalRecogniser final : public Recogniser {
 
     int id = 1;
     for (const auto& c : found) {
-      SceneObject o = describe(*cloud, c, table);
+      SceneObject o = describe(*cloud, c, table, frame);
       o.id = id++;
       out.objects.push_back(std::move(o));
     }
@@ -287,7 +300,8 @@ class GlobalRecogniser final : public Recogniser {
     return label;
   }
 
-  SceneObject describe(const Cloud& cloud, const Candidate& c, const TableFrame& table) const {
+  SceneObject describe(const Cloud& cloud, const Candidate& c, const TableFrame& table,
+                       const Frame& frame) const {
     SceneObject o;
     const pp::ColourEstimate colour = pp::measure_colour(cloud, c.indices);
     o.colour = colour.word;
@@ -336,9 +350,10 @@ class GlobalRecogniser final : public Recogniser {
     if (refine) {
       // A nearly flat view (a banana from above) looks the same turned half a turn
       // about the vertical, but puts the box centre on the wrong side: try both, and
-      // the model's other near views, and keep the best fit after ICP.
+      // the model's other near views, and keep the best fit after ICP. "Symmetric"
+      // models get the same: a carambola on its side is not symmetric about the vertical.
       std::vector<Eigen::Isometry3d> starts{pose};
-      if (!model.symmetric) {
+      {
         const Eigen::Vector3d centre = pose * (s * model.box_centre);
         Eigen::Isometry3d turned = Eigen::Isometry3d::Identity();
         turned.linear() = Eigen::AngleAxisd(kPi, table.up.normalized()).toRotationMatrix();
@@ -364,16 +379,19 @@ class GlobalRecogniser final : public Recogniser {
         for (const auto& start : starts) {
           IcpResult r;
           const Eigen::Isometry3d screened =
-              refine_pose(cloud, c.indices, v.model, start, s, model.symmetric, 100, 5, r);
+              refine_pose(cloud, c.indices, v.model, start, s, icp_points_ / 2, 5, r);
           if (r.cost < best_cost) best_cost = r.cost, pose = screened;
         }
       }
-      pose = refine_pose(cloud, c.indices, v.model, pose, s, model.symmetric, 200, icp_.iterations,
-                         best);
+      pose = refine_pose(cloud, c.indices, v.model, pose, s, icp_points_, icp_.iterations, best);
       // Verification: the model must explain most of the cluster once aligned.
       o.extra["icp_inliers"] = std::to_string(best.inlier_fraction);
       if (best.inlier_fraction < icp_min_inliers_) return unknown();
     }
+
+    const double violated = free_space_violation(frame, v.model, pose, s);
+    o.extra["free_space_violation"] = std::to_string(violated);
+    if (max_free_space_violation_ > 0 && violated > max_free_space_violation_) return unknown();
 
     o.category = model.category;
     o.name = model.name;
@@ -388,11 +406,55 @@ class GlobalRecogniser final : public Recogniser {
     return o;
   }
 
-  // ICP of the cluster (scaled back to model size) onto the model; symmetric
-  // models keep their rotation (about their axis it is not observable).
+  // The fraction of the fitted model's points (at pose, scale s) behind which the
+  // sensor saw something farther away: free space where the model claims matter.
+  // A disc or a box of a fruit's colour and footprint fits a fruit's view from the
+  // front, but the fruit's top would stand where the camera sees the table.
+  // A point counts only when every pixel within `free_space_margin` (metric, at its
+  // depth) sees farther, so a pose or size a few millimetres off does not turn the
+  // model's rim into violations; occluded points and pixels without a return say
+  // nothing. Needs the frame's image grid; 0 without one.
+  double free_space_violation(const Frame& frame, int model, const Eigen::Isometry3d& pose,
+                              double s) const {
+    const Cloud& image = *frame.cloud;
+    const auto& k = frame.camera.intrinsics;
+    const int w = static_cast<int>(image.width), h = static_cast<int>(image.height);
+    if (h <= 1 || w != k.width || h != k.height) return 0.0;
+    const Cloud& points = *views_.model(model).cloud;
+    const Eigen::Isometry3d to_camera = frame.camera.T_robot_camera.inverse() * pose;
+    const std::size_t step = std::max<std::size_t>(1, points.size() / 500);
+    int seen = 0, violated = 0;
+    for (std::size_t i = 0; i < points.size(); i += step) {
+      const Eigen::Vector3d q = to_camera * (s * points[i].getVector3fMap().cast<double>());
+      if (!(q.z() > 0)) continue;
+      const int u = static_cast<int>(std::lround(k.fx * q.x() / q.z() + k.cx));
+      const int v = static_cast<int>(std::lround(k.fy * q.y() / q.z() + k.cy));
+      const int r = static_cast<int>(std::ceil(k.fx * free_space_margin_ / q.z()));
+      if (u - r < 0 || v - r < 0 || u + r >= w || v + r >= h) continue;
+      bool farther = true, any = false;
+      for (int dv = -r; dv <= r && farther; ++dv)
+        for (int du = -r; du <= r; ++du) {
+          const float z = image.at(u + du, v + dv).z;
+          if (!std::isfinite(z)) continue;
+          any = true;
+          if (z <= q.z() + free_space_tolerance_) {
+            farther = false;
+            break;
+          }
+        }
+      if (!any) continue;
+      ++seen;
+      if (farther) ++violated;
+    }
+    return seen ? static_cast<double>(violated) / seen : 0.0;
+  }
+
+  // ICP of the cluster (scaled back to model size) onto the model. The rotation is
+  // free for every model: a "symmetric" fruit is never exactly symmetric (a carambola
+  // on its side, a lemon's tips), and a wrong turn would pull its centre sideways.
   Eigen::Isometry3d refine_pose(const Cloud& cloud, const pp::Indices& indices, int model,
-                                const Eigen::Isometry3d& pose, double s, bool symmetric,
-                                std::size_t points, int iterations, IcpResult& r) const {
+                                const Eigen::Isometry3d& pose, double s, std::size_t points,
+                                int iterations, IcpResult& r) const {
     const Eigen::Isometry3d inv = pose.inverse();
     Cloud source;
     const std::size_t step = std::max<std::size_t>(1, indices.size() / points);
@@ -404,7 +466,6 @@ class GlobalRecogniser final : public Recogniser {
     IcpOptions options = icp_;
     options.iterations = iterations;
     options.max_distance = icp_.max_distance / s;
-    options.rotate = !symmetric;
     r = views_.aligner(model).align(source, options);
     if (r.inlier_fraction < 0.5) return pose;
     // p_robot = pose * (s * q_init), q_model = D * q_init  =>  pose' = pose * S * D^-1 * S^-1.
@@ -426,6 +487,9 @@ class GlobalRecogniser final : public Recogniser {
   bool crop_ = true;
   double plane_max_offset_ = 0.05, max_height_ = 0.3, min_height_ = 0.006;
   double icp_min_inliers_ = 0.6;
+  double free_space_tolerance_ = 0.01, free_space_margin_ = 0.005;
+  double max_free_space_violation_ = 0.15;
+  std::size_t icp_points_ = 100;
   double max_distance_ = 2.5, min_scale_ = 0.8, max_scale_ = 1.2;
   int max_split_ = 4;
 };

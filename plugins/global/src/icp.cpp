@@ -1,20 +1,28 @@
 #include "icp.hpp"
 
-#include <pcl/kdtree/kdtree_flann.h>
-
 #include <Eigen/Geometry>
 #include <cmath>
+#include <flann/flann.hpp>
 
 namespace sortcell::global {
 
+// The model's points as a packed float array and FLANN's single k-d tree over them:
+// one batched search per ICP iteration instead of one PCL call (and its point
+// conversions) per source point.
 struct ModelAligner::Impl {
-  Cloud::ConstPtr model;
-  pcl::KdTreeFLANN<pcl::PointXYZRGBA> tree;
+  std::vector<float> xyz;
+  std::unique_ptr<flann::Index<flann::L2_Simple<float>>> tree;
 };
 
 ModelAligner::ModelAligner(Cloud::ConstPtr model) : impl_(std::make_unique<Impl>()) {
-  impl_->model = std::move(model);
-  impl_->tree.setInputCloud(impl_->model);
+  for (const auto& p : *model)
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
+      impl_->xyz.insert(impl_->xyz.end(), {p.x, p.y, p.z});
+  if (impl_->xyz.empty()) return;
+  flann::Matrix<float> data(impl_->xyz.data(), impl_->xyz.size() / 3, 3);
+  impl_->tree = std::make_unique<flann::Index<flann::L2_Simple<float>>>(
+      data, flann::KDTreeSingleIndexParams(10));
+  impl_->tree->buildIndex();
 }
 ModelAligner::~ModelAligner() = default;
 ModelAligner::ModelAligner(ModelAligner&&) noexcept = default;
@@ -22,15 +30,21 @@ ModelAligner& ModelAligner::operator=(ModelAligner&&) noexcept = default;
 
 IcpResult ModelAligner::align(const Cloud& source, const IcpOptions& options) const {
   IcpResult result;
-  if (source.empty() || impl_->model->empty()) return result;
+  if (source.empty() || !impl_->tree) return result;
   std::vector<Eigen::Vector3d> src;
   for (const auto& p : source)
     if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
       src.push_back(p.getVector3fMap().cast<double>());
   if (src.size() < 3) return result;
+  const std::size_t m = src.size();
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  pcl::Indices nn(1);
-  std::vector<float> d2(1);
+  std::vector<float> query(3 * m), d2(m);
+  std::vector<int> nn(m);
+  flann::Matrix<float> queries(query.data(), m, 3);
+  flann::Matrix<int> indices(nn.data(), m, 1);
+  flann::Matrix<float> dists(d2.data(), m, 1);
+  flann::SearchParams params(-1, 0.0f, false);
+  Eigen::Matrix3Xd a(3, m), b(3, m);
   for (int it = 0; it < options.iterations; ++it) {
     // Coarse to fine: the first third of the iterations reach 3x farther, the
     // second 1.5x, so an initial guess a centimetre or two off still converges.
@@ -38,23 +52,25 @@ IcpResult ModelAligner::align(const Cloud& source, const IcpOptions& options) co
                          : it < 2 * options.iterations / 3 ? 1.5
                                                            : 1.0;
     const double max2 = reach * reach * options.max_distance * options.max_distance;
-    Eigen::Matrix3Xd a(3, src.size()), b(3, src.size());
+    for (std::size_t i = 0; i < m; ++i) {
+      const Eigen::Vector3f q = (T * src[i]).cast<float>();
+      query[3 * i] = q.x(), query[3 * i + 1] = q.y(), query[3 * i + 2] = q.z();
+    }
+    impl_->tree->knnSearch(queries, indices, dists, 1, params);
     int n = 0;
     double sum2 = 0, sum = 0;
-    for (const auto& s : src) {
-      const Eigen::Vector3d q = T * s;
-      pcl::PointXYZRGBA query;
-      query.getVector3fMap() = q.cast<float>();
-      if (impl_->tree.nearestKSearch(query, 1, nn, d2) < 1 || d2[0] > max2) continue;
-      a.col(n) = q;
-      b.col(n) = (*impl_->model)[nn[0]].getVector3fMap().cast<double>();
-      sum2 += d2[0];
-      sum += std::sqrt(d2[0]);
+    for (std::size_t i = 0; i < m; ++i) {
+      if (nn[i] < 0 || d2[i] > max2) continue;
+      a.col(n) = Eigen::Vector3f(query[3 * i], query[3 * i + 1], query[3 * i + 2]).cast<double>();
+      const float* q = &impl_->xyz[3 * static_cast<std::size_t>(nn[i])];
+      b.col(n) = Eigen::Vector3f(q[0], q[1], q[2]).cast<double>();
+      sum2 += d2[i];
+      sum += std::sqrt(d2[i]);
       ++n;
     }
-    result.inlier_fraction = static_cast<double>(n) / src.size();
+    result.inlier_fraction = static_cast<double>(n) / m;
     result.rms = n ? std::sqrt(sum2 / n) : 0.0;
-    result.cost = (sum + std::sqrt(max2) * static_cast<double>(src.size() - n)) / src.size();
+    result.cost = (sum + std::sqrt(max2) * static_cast<double>(m - n)) / m;
     if (n < 3) break;
     Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
     if (options.rotate) {

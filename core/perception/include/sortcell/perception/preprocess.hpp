@@ -48,6 +48,9 @@ struct PlaneOptions {
   double max_tilt_deg = 15.0;         // allowed angle between normal and axis; <=0: any plane
   double min_inlier_fraction = 0.10;  // of the given points, else "no plane"
   std::uint32_t seed = 42;            // RANSAC seed: deterministic results
+  // RANSAC stops once a better plane would have been drawn with this probability
+  // (given the best inlier fraction so far); 1 = always run max_iterations.
+  double success_probability = 0.999;
 };
 
 // A plane n.p + d = 0 with |n| = 1 and n oriented along `axis` (pointing up).
