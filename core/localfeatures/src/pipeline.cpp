@@ -8,6 +8,7 @@
 #include <optional>
 #include <random>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <pcl/common/centroid.h>
 #include <pcl/common/common.h>
@@ -173,6 +174,19 @@ std::vector<Hypothesis> ransac(const std::vector<Correspondence>& corrs, const C
   return best;
 }
 
+// Direction (angle about z) of the largest spread of points in the plane.
+double principal_angle(const std::vector<Eigen::Vector2d>& points) {
+  if (points.size() < 2) return 0.0;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const auto& p : points) cov += (p - mean) * (p - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(cov);
+  const Eigen::Vector2d axis = eigen.eigenvectors().col(1);  // largest eigenvalue
+  return std::atan2(axis.y(), axis.x());
+}
+
 // Poses of a model standing upright on the table under a region: the model's
 // bottom on the region's lowest point, its centre behind the visible surface,
 // at evenly spaced turns about z. Table scenes only (robot z up).
@@ -194,10 +208,16 @@ std::vector<Hypothesis> upright_poses(const Cloud& scene, const pcl::Indices& re
   away.z() = 0;
   if (away.norm() > 1e-9) away.normalize();
   Eigen::Vector3d target = centroid + 0.5 * radius * away;
+  // The first turn lays the model's long horizontal axis along the region's: an
+  // elongated fruit then starts within reach of ICP, a round one loses nothing.
+  std::vector<Eigen::Vector2d> scene_xy, model_xy;
+  for (int i : region) scene_xy.emplace_back(scene[i].x, scene[i].y);
+  for (const auto& p : model) model_xy.emplace_back(p.x, p.y);
+  const double first = principal_angle(scene_xy) - principal_angle(model_xy);
   std::vector<Hypothesis> out;
   for (int k = 0; k < o.upright_hypotheses; ++k) {
     const Eigen::Matrix3d R =
-        Eigen::AngleAxisd(2.0 * M_PI * k / o.upright_hypotheses, Eigen::Vector3d::UnitZ())
+        Eigen::AngleAxisd(first + 2.0 * M_PI * k / o.upright_hypotheses, Eigen::Vector3d::UnitZ())
             .toRotationMatrix();
     Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
     T.topLeftCorner<3, 3>() = R;
@@ -238,7 +258,10 @@ Eigen::Matrix4d refine(const Cloud& scene, const pcl::Indices& region, const Mod
     if (from.size() < 3) break;
     Eigen::Matrix3Xd a(3, from.size()), b(3, from.size());
     for (std::size_t c = 0; c < from.size(); ++c) a.col(c) = from[c], b.col(c) = to[c];
-    Eigen::Matrix4d delta = fit(a, b, o.estimate_scale);
+    // Rigid first: a similarity fit from far off shrinks or grows the model onto
+    // a partial view (a flat banana ran to the scale bound); scale once it is close.
+    const bool scaling = o.estimate_scale && 4 * it >= 3 * o.icp_iterations;
+    Eigen::Matrix4d delta = fit(a, b, scaling);
     if (!delta.allFinite()) break;  // degenerate correspondences: keep the last pose
     T = delta * T;
     if (o.estimate_scale) {  // keep the measured size within its bounds
