@@ -163,3 +163,65 @@ TEST_CASE("a rendered ball on the rendered table is found (contract scene)") {
   const Eigen::Vector3d centre(0, 0, 0.036);
   CHECK((out->detections[0].pose * centre - pose * centre).norm() < 0.005);
 }
+
+namespace {
+
+// A sphere of radius `r` resting on z = 0, in one colour, lit from above.
+Cloud::Ptr ball(double r, std::uint8_t red, std::uint8_t green, std::uint8_t blue) {
+  auto cloud = std::make_shared<Cloud>();
+  const int n = 6000;
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / n, rr = std::sqrt(1 - z * z);
+    const double shade = 0.75 + 0.25 * z;
+    auto p = point(r * rr * std::cos(golden * i), r * rr * std::sin(golden * i), r * z + r);
+    p.r = static_cast<std::uint8_t>(red * shade);
+    p.g = static_cast<std::uint8_t>(green * shade);
+    p.b = static_cast<std::uint8_t>(blue * shade);
+    cloud->push_back(p);
+  }
+  return cloud;
+}
+
+// The index of the model found in `shown` rendered at (0.55, 0, 0), or -1.
+int found_model(const Options& o, std::vector<Model> models, const Cloud& shown,
+                double brightness = 1.0) {
+  auto p = Pipeline::create(o, std::move(models), {}, quiet());
+  REQUIRE(p.ok());
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0.55, 0.0, 0.0);
+  const auto camera = conformance::default_cell_camera();
+  const auto frame = conformance::render_frame(&shown, pose, true, camera);
+  Cloud robot;
+  pcl::transformPointCloud(*frame, robot, camera.T_robot_camera.matrix().cast<float>());
+  for (auto& q : robot.points) {
+    q.r = static_cast<std::uint8_t>(q.r * brightness);
+    q.g = static_cast<std::uint8_t>(q.g * brightness);
+    q.b = static_cast<std::uint8_t>(q.b * brightness);
+  }
+  auto out = (*p)->run(robot, camera.T_robot_camera.translation(), CellGeometry{});
+  REQUIRE(out.ok());
+  if (out->detections.size() != 1) return -1;
+  return static_cast<int>(out->detections.front().model);
+}
+
+}  // namespace
+
+TEST_CASE("of two models of one shape the scene's colour wins, also under dimmer light") {
+  const auto red = ball(0.035, 200, 50, 40), yellow = ball(0.035, 210, 190, 40);
+  for (auto kind : {DescriptorKind::ColorShot, DescriptorKind::Fpfh}) {
+    CAPTURE(to_string(kind));
+    Options o = fast_options();
+    o.descriptor = kind;
+    CHECK(found_model(o, {{"red", red}, {"yellow", yellow}}, *yellow, 0.6) == 1);
+    CHECK(found_model(o, {{"yellow", yellow}, {"red", red}}, *red, 0.6) == 1);
+  }
+}
+
+TEST_CASE("with size estimation, the model of the seen size wins over a scaled rival") {
+  const auto big = ball(0.04, 200, 60, 40), small = ball(0.03, 200, 60, 40);
+  Options o = fast_options();
+  o.estimate_scale = true;
+  CHECK(found_model(o, {{"big", big}, {"small", small}}, *small) == 1);
+  CHECK(found_model(o, {{"small", small}, {"big", big}}, *big) == 1);
+}
