@@ -389,7 +389,7 @@ class GlobalRecogniser final : public Recogniser {
       if (best.inlier_fraction < icp_min_inliers_) return unknown();
     }
 
-    const double violated = free_space_violation(frame, v.model, pose, s);
+    const double violated = free_space_violation(frame, table, v.model, pose, s);
     o.extra["free_space_violation"] = std::to_string(violated);
     if (max_free_space_violation_ > 0 && violated > max_free_space_violation_) return unknown();
 
@@ -413,9 +413,11 @@ class GlobalRecogniser final : public Recogniser {
   // A point counts only when every pixel within `free_space_margin` (metric, at its
   // depth) sees farther, so a pose or size a few millimetres off does not turn the
   // model's rim into violations; occluded points and pixels without a return say
-  // nothing. Needs the frame's image grid; 0 without one.
-  double free_space_violation(const Frame& frame, int model, const Eigen::Isometry3d& pose,
-                              double s) const {
+  // nothing. The table is solid too: a model point sunk more than the tolerance into
+  // it is contradicted (a fit could otherwise hide a fruit's top in the table).
+  // Needs the frame's image grid; 0 without one.
+  double free_space_violation(const Frame& frame, const TableFrame& table, int model,
+                              const Eigen::Isometry3d& pose, double s) const {
     const Cloud& image = *frame.cloud;
     const auto& k = frame.camera.intrinsics;
     const int w = static_cast<int>(image.width), h = static_cast<int>(image.height);
@@ -425,7 +427,12 @@ class GlobalRecogniser final : public Recogniser {
     const std::size_t step = std::max<std::size_t>(1, points.size() / 500);
     int seen = 0, violated = 0;
     for (std::size_t i = 0; i < points.size(); i += step) {
-      const Eigen::Vector3d q = to_camera * (s * points[i].getVector3fMap().cast<double>());
+      const Eigen::Vector3d m = s * points[i].getVector3fMap().cast<double>();
+      if (table.height(pose * m) < -free_space_tolerance_) {
+        ++seen, ++violated;
+        continue;
+      }
+      const Eigen::Vector3d q = to_camera * m;
       if (!(q.z() > 0)) continue;
       const int u = static_cast<int>(std::lround(k.fx * q.x() / q.z() + k.cx));
       const int v = static_cast<int>(std::lround(k.fy * q.y() / q.z() + k.cy));

@@ -1,8 +1,8 @@
 #include "view_library.hpp"
 
-#include <flann/flann.hpp>
 #include <unistd.h>
 
+#include <flann/flann.hpp>
 #include <fstream>
 #include <sstream>
 
@@ -11,7 +11,7 @@
 namespace sortcell::global {
 namespace {
 
-constexpr std::uint32_t kCacheVersion = 1;
+constexpr std::uint32_t kCacheVersion = 2;
 
 // FNV-1a over everything the views depend on: model ids, their clouds, the options.
 struct Hasher {
@@ -38,6 +38,7 @@ std::uint64_t cache_key(const scene::ModelLibrary& library, const ViewOptions& v
       h.value(p.x), h.value(p.y), h.value(p.z), h.value(p.rgba);
     }
     h.value(model.box_centre);
+    h.value(model.extents);
   }
   h.value(v.count), h.value(v.min_elevation_deg), h.value(v.distance), h.value(v.min_height);
   h.value(m.colour.hue_bins), h.value(m.colour.sat_bins), h.value(m.colour.grey_bins);
@@ -146,9 +147,17 @@ Result<ViewLibrary> ViewLibrary::build(scene::ModelLibrary library, const ViewOp
   for (const auto& model : library.models) {
     if (!model.cloud || model.cloud->empty())
       return make_error("model '" + model.id + "' has an empty cloud");
+    // The table under the model: the bottom of its box. Its lowest point is not:
+    // a model built from views above the table has no underside (its lowest points
+    // lie a centimetre or more above the table), and measuring view heights from
+    // there would make every view too short.
     double bottom = std::numeric_limits<double>::infinity();
-    for (const auto& p : *model.cloud)
-      if (std::isfinite(p.z)) bottom = std::min(bottom, static_cast<double>(p.z));
+    if (model.extents.z() > 0) {
+      bottom = model.box_centre.z() - 0.5 * model.extents.z();
+    } else {
+      for (const auto& p : *model.cloud)
+        if (std::isfinite(p.z)) bottom = std::min(bottom, static_cast<double>(p.z));
+    }
     lib.bottoms_.push_back(bottom);
     lib.aligners_.emplace_back(model.cloud);
   }

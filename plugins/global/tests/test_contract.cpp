@@ -114,3 +114,34 @@ TEST_CASE("two touching objects in one cluster are reported as two") {
     }
   }
 }
+
+TEST_CASE("a flat object of the model's colour and footprint is unknown: free space") {
+  using namespace sortcell;
+  using namespace sortcell::conformance;
+  auto lib = open_library(GlobalTraits::library());
+  TestEnvironment env;
+  // Sizes nearly ignored (size_sigma 1): only the free-space check can tell a red
+  // disc 3 cm high from the 7.2 cm red ball, whose fitted top would stand where the
+  // camera sees the table.
+  const std::string params =
+      "{models: '" + test_model_library().string() + "', views: 24, size_sigma: 1.0";
+  auto unchecked = configured<Recogniser>(*lib, env, params + ", max_free_space_violation: 0}");
+  auto checked = configured<Recogniser>(*lib, env, params + "}");
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0.55, 0.05, 0.0);
+  auto disc = ellipsoid(0.04, 0.04, 0.015, 200, 30, 30);
+  const Frame frame = make_frame(render_frame(disc.get(), pose, true), "disc");
+  auto without = unchecked->recognise(frame);
+  REQUIRE(without.ok());
+  REQUIRE(named(*without).size() == 1);  // the test has teeth: size and colour alone say apple
+  CHECK(named(*without)[0].name == "apple");
+  auto with = checked->recognise(frame);
+  REQUIRE(with.ok());
+  CHECK(named(*with).empty());
+  CHECK(with->objects.size() == 1);  // still reported, as unknown
+  // The ball itself passes the check.
+  auto ball = checked->recognise(make_frame(render_frame(test_apple().get(), pose, true), "ball"));
+  REQUIRE(ball.ok());
+  REQUIRE(named(*ball).size() == 1);
+  CHECK(named(*ball)[0].name == "apple");
+}
