@@ -373,6 +373,10 @@ class GlobalRecogniser final : public Recogniser {
         }
       }
       // Screen the starts with a short ICP on few points, then refine the best fully.
+      // A start's cost is the truncated mean distance of the cluster to the model plus
+      // the model's free-space violation, each contradicted model point counted like
+      // an outlier: a banana the wrong way round can fit its visible points about as
+      // well, but puts matter where the camera sees the table.
       IcpResult best;
       if (starts.size() > 1) {
         double best_cost = std::numeric_limits<double>::infinity();
@@ -380,7 +384,9 @@ class GlobalRecogniser final : public Recogniser {
           IcpResult r;
           const Eigen::Isometry3d screened =
               refine_pose(cloud, c.indices, v.model, start, s, icp_points_ / 2, 5, r);
-          if (r.cost < best_cost) best_cost = r.cost, pose = screened;
+          const double cost =
+              r.cost + icp_.max_distance * free_space_violation(frame, table, v.model, screened, s);
+          if (cost < best_cost) best_cost = cost, pose = screened;
         }
       }
       pose = refine_pose(cloud, c.indices, v.model, pose, s, icp_points_, icp_.iterations, best);
