@@ -369,8 +369,11 @@ Result<ObjectModel> build_model(const ModelBuildConfig& config, ModelBuildReport
   }
   // Points seen from one view only, floating off the surface, go before measuring.
   merged = remove_outliers(merged, config.outlier_neighbours, config.outlier_stddev);
-  if (config.smooth_radius > 0) merged = smooth(merged, config.smooth_radius);
-  auto [extents, centre] = bounding_box(*merged);
+  // The size is measured on a smoothed copy; the model keeps the points as the sensor saw
+  // them, since recognisers compare it with frames of that sensor (measured: the `global`
+  // recogniser matched the smoothed apple with a third of the raw one's confidence).
+  auto [extents, centre] =
+      bounding_box(config.smooth_radius > 0 ? *smooth(merged, config.smooth_radius) : *merged);
   // The object stands on the table: its bottom, cut off with the table's inliers and out of
   // sight of cameras above the table, is the table plane — when that lies below the lowest
   // point seen by less than half the height seen (else the object is not on that table).

@@ -4,5 +4,7 @@ name: banana
 colour: yellow
 shape: elongated
 symmetric: false
-size: {length: 0.10864507406949997, width: 0.17823363095521927, height: 0.03654596908017993}
-box_centre: [0.011357057839632034, -0.007310647517442703, 0.018042445415630937]
+size: {length: 0.10792842134833336, width: 0.17832991480827332, height: 0.03646514215506613}
+box_centre: [0, 0, 0.01774253125768155]
+source: 8 rendered views beside a checkerboard
+built_from_views: 8

@@ -4,5 +4,7 @@ name: strawberry
 colour: red
 shape: cone
 symmetric: true
-size: {length: 0.04512645862996578, width: 0.04531658347696066, height: 0.04550774744711816}
-box_centre: [-0.0008743451908230782, 0.01580233545973897, 0.02254086558241397]
+size: {length: 0.044127561151981354, width: 0.0441230833530426, height: 0.04542189376661554}
+box_centre: [0, 0, 0.022136418585432693]
+source: 8 rendered views beside a checkerboard
+built_from_views: 8

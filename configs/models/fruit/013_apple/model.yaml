@@ -4,8 +4,10 @@ name: apple
 colour: red
 shape: sphere
 symmetric: true
-size: {length: 0.07534563541412354, width: 0.07479595020413399, height: 0.07181381856207736}
-box_centre: [0.0008711069822311401, -0.003797898069024086, 0.035569706684327684]
+size: {length: 0.07607387751340866, width: 0.07502603530883789, height: 0.07155221083667129}
+box_centre: [0, 0, 0.0352067009662278]
 size_classes:
-  small: [0, 0.06781107187271118]
-  big: [0.08288019895553589, 10]
+  small: [0, 0.0679]
+  big: [0.083, 10]
+source: 8 rendered views beside a checkerboard
+built_from_views: 8

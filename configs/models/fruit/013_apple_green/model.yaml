@@ -4,8 +4,10 @@ name: apple
 colour: green
 shape: sphere
 symmetric: true
-size: {length: 0.07538478448987007, width: 0.07481621205806732, height: 0.07182283728616312}
-box_centre: [0.0008470546454191208, -0.0037704631686210632, 0.03554968521348201]
+size: {length: 0.07607387751340866, width: 0.07502603530883789, height: 0.07155221083667129}
+box_centre: [0, 0, 0.0352067009662278]
 size_classes:
-  small: [0, 0.06784630604088307]
-  big: [0.08292326293885709, 10]
+  small: [0, 0.0679]
+  big: [0.083, 10]
+source: 8 rendered views beside a checkerboard
+built_from_views: 8

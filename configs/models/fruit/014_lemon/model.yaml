@@ -4,5 +4,7 @@ name: lemon
 colour: yellow
 shape: ellipsoid
 symmetric: true
-size: {length: 0.060584383085370064, width: 0.05915835406631231, height: 0.0529435224016197}
-box_centre: [-0.010592709295451641, 0.021688793320208788, 0.026276665594195947]
+size: {length: 0.05947589688003063, width: 0.05881956219673157, height: 0.052802066784352064}
+box_centre: [0, 0, 0.025937194237485528]
+source: 8 rendered views beside a checkerboard
+built_from_views: 8

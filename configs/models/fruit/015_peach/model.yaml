@@ -4,5 +4,7 @@ name: peach
 colour: orange
 shape: sphere
 symmetric: true
-size: {length: 0.06206727214157581, width: 0.06261228211224079, height: 0.05860372821916826}
-box_centre: [-0.014247938059270382, 0.005617036484181881, 0.029137565739802085]
+size: {length: 0.06105527654290199, width: 0.06306914985179901, height: 0.058444314112421125}
+box_centre: [0, 0, 0.028714168613078073]
+source: 8 rendered views beside a checkerboard
+built_from_views: 8

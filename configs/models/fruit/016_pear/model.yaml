@@ -4,5 +4,7 @@ name: pear
 colour: green
 shape: pear
 symmetric: false
-size: {length: 0.06645845474849921, width: 0.10032054036855698, height: 0.06552889269369189}
-box_centre: [-0.03330402522260556, 0.017951328307390213, 0.032601136357698124]
+size: {length: 0.06652343591849785, width: 0.09889008104801178, height: 0.0652574023406487}
+box_centre: [0, 0, 0.03228580848372076]
+source: 8 rendered views beside a checkerboard
+built_from_views: 8

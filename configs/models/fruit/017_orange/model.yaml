@@ -4,5 +4,7 @@ name: orange
 colour: orange
 shape: sphere
 symmetric: true
-size: {length: 0.07213901914656162, width: 0.07391790673136711, height: 0.07136823690962046}
-box_centre: [-0.006954479031264782, -0.018385285511612892, 0.03539348911726847]
+size: {length: 0.07271114736795425, width: 0.07466861605644226, height: 0.0710130805382505}
+box_centre: [0, 0, 0.03496742871357128]
+source: 8 rendered views beside a checkerboard
+built_from_views: 8

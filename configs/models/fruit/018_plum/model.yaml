@@ -4,5 +4,7 @@ name: plum
 colour: purple
 shape: sphere
 symmetric: true
-size: {length: 0.05710165202617645, width: 0.05481951031833887, height: 0.05292835715226829}
-box_centre: [-0.007793184369802475, 0.01947244582697749, 0.026206881389953196]
+size: {length: 0.05678529851138592, width: 0.05440381169319153, height: 0.05260064560570754}
+box_centre: [0, 0, 0.02584479322831612]
+source: 8 rendered views beside a checkerboard
+built_from_views: 8

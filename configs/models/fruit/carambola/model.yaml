@@ -4,8 +4,10 @@ name: carambola
 colour: yellow
 shape: star
 symmetric: true
-size: {length: 0.10969119518995285, width: 0.060550155118107796, height: 0.058013604564621346}
-box_centre: [-2.6699155569076538e-05, 8.088815957307816e-05, 0.029028087117694668]
+size: {length: 0.11043306440114975, width: 0.06264394521713257, height: 0.05732751154573634}
+box_centre: [0, 0, 0.02813047412200831]
 size_classes:
-  small: [0, 0.09872207567095757]
-  big: [0.12066031470894814, 10]
+  small: [0, 0.099]
+  big: [0.121, 10]
+source: 8 rendered views beside a checkerboard
+built_from_views: 8
