@@ -79,6 +79,31 @@ void to_robot_frame(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_
   out.sensor_orientation_ = Eigen::Quaternionf::Identity();
 }
 
+Indices to_robot_frame_and_crop(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_camera,
+                                const WorkArea& area, Cloud& out) {
+  const Eigen::Isometry3f T = T_robot_camera.cast<float>();
+  const Eigen::Vector3f lo = area.min.cast<float>(), hi = area.max.cast<float>();
+  out.points.resize(camera_cloud.size());
+  Indices inside;
+  for (std::size_t i = 0; i < camera_cloud.size(); ++i) {
+    auto p = camera_cloud[i];
+    if (finite(p)) {
+      p.getVector3fMap() = T * p.getVector3fMap();
+      if (p.x >= lo.x() && p.x <= hi.x() && p.y >= lo.y() && p.y <= hi.y() && p.z >= lo.z() &&
+          p.z <= hi.z())
+        inside.push_back(static_cast<int>(i));
+    }
+    out.points[i] = p;
+  }
+  out.width = camera_cloud.width;
+  out.height = camera_cloud.height;
+  out.is_dense = camera_cloud.is_dense;
+  out.header = camera_cloud.header;
+  out.sensor_origin_ = Eigen::Vector4f::Zero();
+  out.sensor_orientation_ = Eigen::Quaternionf::Identity();
+  return inside;
+}
+
 Indices finite_points(const Cloud& cloud) {
   Indices out;
   out.reserve(cloud.size());

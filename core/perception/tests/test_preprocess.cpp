@@ -103,3 +103,18 @@ TEST_CASE("to_robot_frame into a kept cloud equals the allocating form, frame af
     CHECK(differ == 0);
   }
 }
+
+TEST_CASE("to_robot_frame_and_crop equals to_robot_frame then crop") {
+  auto frame = fixture::render(two_fruit(), kCamera);
+  const auto expected = to_robot_frame(*frame, kCamera);
+  const WorkArea area{{0.45, -0.2, 0.01}, {0.7, 0.2, 0.3}};  // the fruit, not the whole table
+  const Indices expected_inside = crop(*expected, area);
+  REQUIRE(!expected_inside.empty());
+  sortcell::Cloud kept;
+  const Indices inside = to_robot_frame_and_crop(*frame, kCamera, area, kept);
+  CHECK(inside == expected_inside);
+  REQUIRE(kept.size() == expected->size());
+  CHECK(kept.height == frame->height);
+  for (int i : inside)
+    CHECK((kept[i].getVector3fMap() - (*expected)[i].getVector3fMap()).norm() < 1e-6f);
+}

@@ -161,11 +161,16 @@ class GlobalRecogniser final : public Recogniser {
       t = Clock::now();
     };
 
-    pp::to_robot_frame(*frame.cloud, frame.camera.T_robot_camera, robot_frame_);
     const Cloud* cloud = &robot_frame_;
     const Eigen::Vector3d camera = frame.camera.T_robot_camera.translation();
-    const pp::Indices area = crop_ ? pp::crop(*cloud, pp::work_area(cell_, 0.05, max_height_))
-                                   : pp::finite_points(*cloud);
+    pp::Indices area;
+    if (crop_) {
+      area = pp::to_robot_frame_and_crop(*frame.cloud, frame.camera.T_robot_camera,
+                                         pp::work_area(cell_, 0.05, max_height_), robot_frame_);
+    } else {
+      pp::to_robot_frame(*frame.cloud, frame.camera.T_robot_camera, robot_frame_);
+      area = pp::finite_points(robot_frame_);
+    }
     stage("preprocess");
 
     const pp::Plane plane = table_plane(*cloud, area, camera);

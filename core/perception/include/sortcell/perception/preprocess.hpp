@@ -35,6 +35,11 @@ Cloud::Ptr to_robot_frame(const Cloud& camera_cloud, const Eigen::Isometry3d& T_
 // frames saves allocating (and page-faulting in) a full frame every time.
 void to_robot_frame(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_camera, Cloud& out);
 
+// Both of the above in one pass over the frame (the frame is read once, not twice):
+// `out` as to_robot_frame writes it, and the indices crop(out, area) would return.
+Indices to_robot_frame_and_crop(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_camera,
+                                const WorkArea& area, Cloud& out);
+
 // Indices of the finite points (x, y, z all finite).
 Indices finite_points(const Cloud& cloud);
 
