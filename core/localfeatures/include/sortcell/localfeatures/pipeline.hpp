@@ -78,7 +78,7 @@ struct Options {
   double edge_similarity = 0.85;  // sample edge lengths in model and scene agree to this ratio
   int min_correspondences = 3;
   int min_inliers = 4;
-  int upright_hypotheses = 4;     // also try the model standing on the table at this many turns
+  int upright_hypotheses = 8;     // also try the model standing on the table at this many turns
   int hypotheses = 4;             // distinct poses refined and verified per region and model
   std::uint32_t seed = 7;
   int max_instances = 4;          // objects looked for in one cluster
