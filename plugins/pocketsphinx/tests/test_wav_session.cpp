@@ -116,3 +116,33 @@ TEST_CASE("a stop spoken while the arm moves (an espeak-ng WAV, polled) halts th
   CHECK(report->picks < 3);  // the round did not finish
   CHECK(report->faults.empty());
 }
+
+TEST_CASE("bananas spoken with none on the table are heard, and the session says there are none") {
+  TempDir dir;
+  auto audio = speech::synthesise("put the bananas in the left basket",
+                                  speech::VoiceSettings{"en-us", 150, 50});
+  REQUIRE_MESSAGE(audio.ok(), (audio.ok() ? "" : audio.message()));
+  REQUIRE(speech::write_wav(dir.path / "bananas.wav", *audio).ok());
+  std::ofstream(dir.path / "bananas.txt") << "wav: bananas.wav\n";
+  auto config = kernel::load_cell_config(kSource / "configs/fruit_cell_speech.yaml");
+  REQUIRE(config.ok());
+  kernel::CellOptions options;
+  options.state_dir = dir.path / "state";
+  YAML::Node speech;
+  speech["script"] = (dir.path / "bananas.txt").string();
+  speech["speak_to"] = "wav";
+  speech["wav_out"] = (dir.path / "said").string();
+  options.param_overrides["speech"] = speech;
+  auto cell = kernel::Cell::open(*config, options);
+  REQUIRE_MESSAGE(cell.ok(), (cell.ok() ? "" : cell.message()));
+  REQUIRE(kernel::Session::reset_world(**cell, kSource / "configs/worlds/paper.yaml").ok());
+  kernel::Session session(**cell, kernel::SessionOptions{});
+  auto report = session.run();
+  REQUIRE_MESSAGE(report.ok(), (report.ok() ? "" : report.message()));
+  INFO(report->to_json());
+  bool told = false;
+  for (const auto& t : report->transcript)
+    told = told || (t.speaker != "user" && t.text.find("no bananas") != std::string::npos);
+  CHECK(told);
+  CHECK(report->picks == 0);
+}
