@@ -4,9 +4,11 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "sortcell/conformance/plugin_contract.hpp"
 #include "sortcell/conformance/recogniser_contract.hpp"
+#include "sortcell/conformance/temp_dir.hpp"
 #include "sortcell/conformance/test_models.hpp"
 
 namespace {
@@ -79,6 +81,31 @@ TEST_CASE("a second start reads the model views from the cache") {
   CHECK(env.log_text().find("(cache)") == std::string::npos);
   configured<sortcell::Recogniser>(*lib, env, GlobalTraits::recognition_params());
   CHECK(env.log_text().find("(cache)") != std::string::npos);
+}
+
+TEST_CASE("a changed model library is not read from the cache") {
+  using namespace sortcell::conformance;
+  auto lib = open_library(GlobalTraits::library());
+  TestEnvironment env;
+  TempDir models("sortcell-global-changed");
+  std::filesystem::copy(test_model_library(), models.path,
+                        std::filesystem::copy_options::recursive);
+  const std::string params = "{models: '" + models.path.string() + "', views: 24}";
+  configured<sortcell::Recogniser>(*lib, env, params);
+  // The same ball, a little larger: the views change, so must the cache entry.
+  auto bigger = ellipsoid(0.044, 0.044, 0.04, 200, 30, 30);
+  sortcell::scene::ObjectModel m;
+  m.id = "red_ball", m.category = "fruit", m.name = "apple", m.colour = "red";
+  m.shape = "sphere", m.symmetric = true, m.cloud = bigger;
+  const auto [extents, centre] = sortcell::scene::bounding_box(*bigger);
+  m.extents = extents, m.box_centre = centre;
+  REQUIRE(sortcell::scene::write_model(m, models.path / "red_ball").ok());
+  const auto before = env.log_text().size();
+  configured<sortcell::Recogniser>(*lib, env, params);
+  CHECK(env.log_text().substr(before).find("(cache)") == std::string::npos);
+  const auto again = env.log_text().size();
+  configured<sortcell::Recogniser>(*lib, env, params);  // unchanged since: cached
+  CHECK(env.log_text().substr(again).find("(cache)") != std::string::npos);
 }
 
 TEST_CASE("two touching objects in one cluster are reported as two") {
