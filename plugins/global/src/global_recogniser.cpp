@@ -1,7 +1,8 @@
 // Recogniser `global`: segment first (table plane, clusters on the image grid),
-// then name each cluster by the nearest model view in size, colour and global
-// shape; the pose comes from that view (box centre behind the visible side,
-// rotation in the table frame), refined by ICP where the model is not symmetric.
+// then name each cluster by the nearest model view in size, colour (and optionally
+// global shape); the pose starts from that view (box centre behind the visible side,
+// rotation in the table frame) and is fitted to the cluster by ICP; a fit that puts
+// matter where the camera sees free space is rejected as unknown.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
