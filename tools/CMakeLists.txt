@@ -1,4 +1,3 @@
-# Tools that produce bundled data (run by scripts/, results committed).
-add_executable(sortcell_make_fruit_models make_fruit_models.cpp)
-target_link_libraries(sortcell_make_fruit_models PRIVATE sortcell_render sortcell_scene)
-sortcell_target_defaults(sortcell_make_fruit_models)
+# Tools that produce bundled data live beside what they make (core/render/tools for the
+# assets); the fruit model library is built by scripts/make_models.sh with `sortcell`.
+# tools/fuzz.sh runs the fuzz targets of tests/fuzz.
