@@ -46,8 +46,7 @@ TEST_CASE("model from views: a mesh's size from board-posed rendered views") {
     const char* model;
     bool noise;
   };
-  for (const Case c : {Case{"013_apple", false}, Case{"013_apple", true},
-                       Case{"016_pear", true}}) {
+  for (const Case c : {Case{"013_apple", false}, Case{"013_apple", true}, Case{"016_pear", true}}) {
     const char* model = c.model;
     CAPTURE(model);
     CAPTURE(c.noise);

@@ -15,11 +15,11 @@
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/registration/icp.h>
 #include <pcl/sample_consensus/method_types.h>
-#include <pcl/surface/mls.h>
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
+#include <pcl/surface/mls.h>
 
 #include "sortcell/scene/cloud_io.hpp"
 #include "yaml_util.hpp"
