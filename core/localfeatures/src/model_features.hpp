@@ -3,13 +3,12 @@
 #pragma once
 
 #include <filesystem>
+#include <flann/flann.hpp>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <flann/flann.hpp>
 
 #include "features.hpp"
 
@@ -49,15 +48,15 @@ class PointIndex {
 };
 
 struct ModelFeatures {
-  Cloud::Ptr cloud;                  // voxelled, model frame
-  detail::Normals::Ptr normals;      // outward
-  pcl::Indices keypoints;            // into cloud, aligned with the descriptor rows
+  Cloud::Ptr cloud;              // voxelled, model frame
+  detail::Normals::Ptr normals;  // outward
+  pcl::Indices keypoints;        // into cloud, aligned with the descriptor rows
   detail::Descriptors descriptors;
-  bool coloured = false;             // the model carries colour (not all black)
+  bool coloured = false;  // the model carries colour (not all black)
 
   // Built after computing or loading.
   std::unique_ptr<flann::Index<flann::L2<float>>> index;
-  PointIndex points;                 // over cloud
+  PointIndex points;  // over cloud
 };
 
 namespace detail {

@@ -1,5 +1,11 @@
 #include "sortcell/localfeatures/pipeline.hpp"
 
+#include <pcl/common/centroid.h>
+#include <pcl/common/common.h>
+#include <spdlog/spdlog.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -7,12 +13,6 @@
 #include <numeric>
 #include <optional>
 #include <random>
-
-#include <Eigen/Eigenvalues>
-#include <Eigen/Geometry>
-#include <pcl/common/centroid.h>
-#include <pcl/common/common.h>
-#include <spdlog/spdlog.h>
 
 #include "model_features.hpp"
 #include "sortcell/perception/preprocess.hpp"
@@ -151,14 +151,15 @@ std::vector<Hypothesis> ransac(const std::vector<Correspondence>& corrs, const C
                    [](const auto& x, const auto& y) { return x.inliers > y.inliers; });
   // Distinct poses only: a model centre that moved, or a rotation that changed.
   std::vector<Hypothesis> best;
-  const Eigen::Vector3d centre = std::accumulate(src.begin(), src.end(), Eigen::Vector3d(0, 0, 0)) / n;
+  const Eigen::Vector3d centre =
+      std::accumulate(src.begin(), src.end(), Eigen::Vector3d(0, 0, 0)) / n;
   for (const auto& h : found) {
     if (static_cast<int>(best.size()) >= o.hypotheses) break;
     const bool repeated = std::any_of(best.begin(), best.end(), [&](const Hypothesis& other) {
-      const Eigen::Vector3d moved = (h.T * centre.homogeneous()).head<3>() -
-                                    (other.T * centre.homogeneous()).head<3>();
-      const Eigen::AngleAxisd turn(Eigen::Matrix3d(h.T.topLeftCorner<3, 3>().transpose() *
-                                                   other.T.topLeftCorner<3, 3>()));
+      const Eigen::Vector3d moved =
+          (h.T * centre.homogeneous()).head<3>() - (other.T * centre.homogeneous()).head<3>();
+      const Eigen::AngleAxisd turn(
+          Eigen::Matrix3d(h.T.topLeftCorner<3, 3>().transpose() * other.T.topLeftCorner<3, 3>()));
       return moved.norm() < o.ransac_inlier_distance && turn.angle() < 0.35;
     });
     if (!repeated) best.push_back(h);
@@ -242,7 +243,8 @@ Eigen::Matrix4d refine(const Cloud& scene, const pcl::Indices& region, const Mod
     std::vector<Eigen::Vector3d> moved;
     queries.clear();
     for (int i : region) {
-      const Eigen::Vector3d p = (T * scene[i].getVector3fMap().cast<double>().homogeneous()).head<3>();
+      const Eigen::Vector3d p =
+          (T * scene[i].getVector3fMap().cast<double>().homogeneous()).head<3>();
       if (!p.allFinite()) continue;  // a NaN scene point (the k-d tree asserts on it)
       moved.push_back(p);
       queries.insert(queries.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()),
@@ -333,7 +335,7 @@ std::vector<std::size_t> rank_models(const std::vector<std::size_t>& region_keyp
 
 struct Verdict {
   double support = 0, visible = 0, colour = 1, fitness = 0, rmse = 0, overlap = 0;
-  double score = 0;  // fitness weighed by the size prior: ranks hypotheses
+  double score = 0;         // fitness weighed by the size prior: ranks hypotheses
   pcl::Indices supporting;  // region points explained by the model
 };
 
@@ -352,7 +354,9 @@ Verdict verify(const Cloud& scene, const PointIndex& scene_points, const pcl::In
   pcl::Indices asked;
   for (int i : region) {
     const Eigen::Vector3f q =
-        (scene_to_model * scene[i].getVector3fMap().cast<double>().homogeneous()).head<3>().cast<float>();
+        (scene_to_model * scene[i].getVector3fMap().cast<double>().homogeneous())
+            .head<3>()
+            .cast<float>();
     if (!q.allFinite()) continue;
     asked.push_back(i);
     queries.insert(queries.end(), {q.x(), q.y(), q.z()});
@@ -391,7 +395,8 @@ Verdict verify(const Cloud& scene, const PointIndex& scene_points, const pcl::In
     const auto& nm = (*model.normals)[m];
     if (!std::isfinite(nm.normal_x)) continue;
     const Eigen::Vector3d w =
-        (model_to_scene * (*model.cloud)[m].getVector3fMap().cast<double>().homogeneous()).head<3>();
+        (model_to_scene * (*model.cloud)[m].getVector3fMap().cast<double>().homogeneous())
+            .head<3>();
     const Eigen::Vector3d normal = R * nm.getNormalVector3fMap().cast<double>();
     const Eigen::Vector3d to_eye = (viewpoint - w).normalized();
     if (!w.allFinite() || normal.dot(to_eye) < o.visible_min_cos) continue;
@@ -407,9 +412,10 @@ Verdict verify(const Cloud& scene, const PointIndex& scene_points, const pcl::In
   // Models compete by fitness weighed by how usual the measured size is: a
   // shrunken pear explains a lemon as well as a lemon does.
   const double log_scale = std::log(scale);
-  v.score = o.scale_sigma > 0
-                ? v.fitness * std::exp(-log_scale * log_scale / (2.0 * o.scale_sigma * o.scale_sigma))
-                : v.fitness;
+  v.score =
+      o.scale_sigma > 0
+          ? v.fitness * std::exp(-log_scale * log_scale / (2.0 * o.scale_sigma * o.scale_sigma))
+          : v.fitness;
   return v;
 }
 
@@ -444,8 +450,7 @@ Result<std::unique_ptr<Pipeline>> Pipeline::create(const Options& options,
                      features->cloud->size(), features->keypoints.size(), ms_since(start));
       if (!file.empty()) {
         if (auto written = detail::write_cache(file, *features); !written)
-          p->log_->warn("cannot cache the features of model '{}': {}", model.id,
-                        written.message());
+          p->log_->warn("cannot cache the features of model '{}': {}", model.id, written.message());
       }
     }
     if (features->keypoints.empty())
@@ -465,10 +470,10 @@ Result<Output> Pipeline::run(const Cloud& robot_cloud, const Eigen::Vector3d& vi
   double t_pre = 0, t_normals = 0, t_keypoints = 0, t_descriptors = 0, t_matching = 0,
          t_hypotheses = 0, t_refine = 0, t_verify = 0;
   auto report = [&] {
-    out.stage_ms = {{"preprocess", t_pre},       {"normals", t_normals},
-                    {"keypoints", t_keypoints},  {"descriptors", t_descriptors},
-                    {"matching", t_matching},    {"hypotheses", t_hypotheses},
-                    {"refinement", t_refine},    {"verification", t_verify}};
+    out.stage_ms = {{"preprocess", t_pre},      {"normals", t_normals},
+                    {"keypoints", t_keypoints}, {"descriptors", t_descriptors},
+                    {"matching", t_matching},   {"hypotheses", t_hypotheses},
+                    {"refinement", t_refine},   {"verification", t_verify}};
   };
 
   // --- pre-processing: crop, table plane, clusters, voxels, outliers
@@ -544,8 +549,8 @@ Result<Output> Pipeline::run(const Cloud& robot_cloud, const Eigen::Vector3d& vi
     StageTimer timer(t_descriptors);
     descriptors = detail::describe(*scene, *normals, keypoints, o);
   }
-  log_->debug("{} regions, {} points, {} keypoints with descriptors", regions.size(),
-              scene->size(), keypoints.size());
+  log_->debug("{} regions, {} points, {} keypoints with descriptors", regions.size(), scene->size(),
+              keypoints.size());
 
   // --- matching: correspondences per region and model, and each keypoint's best model
   const std::size_t n_models = features_.size();
@@ -600,8 +605,8 @@ Result<Output> Pipeline::run(const Cloud& robot_cloud, const Eigen::Vector3d& vi
       std::vector<std::size_t> candidates;
       {
         StageTimer timer(t_matching);
-        candidates = rank_models(keypoints_of[r], keypoints, claimed, nearest, n_models,
-                                 o.candidate_models);
+        candidates =
+            rank_models(keypoints_of[r], keypoints, claimed, nearest, n_models, o.candidate_models);
       }
       struct Candidate {
         std::size_t model;
@@ -617,9 +622,9 @@ Result<Output> Pipeline::run(const Cloud& robot_cloud, const Eigen::Vector3d& vi
         std::vector<Hypothesis> hypotheses;
         {
           StageTimer timer(t_hypotheses);
-          const std::uint32_t seed =
-              o.seed + 7919u * static_cast<std::uint32_t>(r) + 104729u * static_cast<std::uint32_t>(m) +
-              15485863u * static_cast<std::uint32_t>(instance);
+          const std::uint32_t seed = o.seed + 7919u * static_cast<std::uint32_t>(r) +
+                                     104729u * static_cast<std::uint32_t>(m) +
+                                     15485863u * static_cast<std::uint32_t>(instance);
           if (static_cast<int>(usable.size()) >= std::max(3, o.min_correspondences))
             hypotheses = ransac(usable, *scene, *model.cloud, o, seed);
           if (o.upright_hypotheses > 0) {
@@ -644,9 +649,11 @@ Result<Output> Pipeline::run(const Cloud& robot_cloud, const Eigen::Vector3d& vi
         }
       }
       for (const auto& c : rough)
-        log_->trace("region {} coarse '{}': support {:.2f}, visible {:.2f}, colour {:.2f}, score {:.2f}, scale {:.2f}",
-                    r, models_[c.model].id, c.verdict.support, c.verdict.visible, c.verdict.colour,
-                    c.verdict.score, std::cbrt(c.T.topLeftCorner<3, 3>().determinant()));
+        log_->trace(
+            "region {} coarse '{}': support {:.2f}, visible {:.2f}, colour {:.2f}, score {:.2f}, "
+            "scale {:.2f}",
+            r, models_[c.model].id, c.verdict.support, c.verdict.visible, c.verdict.colour,
+            c.verdict.score, std::cbrt(c.T.topLeftCorner<3, 3>().determinant()));
       std::stable_sort(rough.begin(), rough.end(), [](const Candidate& a, const Candidate& b) {
         return a.verdict.score > b.verdict.score;
       });
@@ -661,10 +668,11 @@ Result<Output> Pipeline::run(const Cloud& robot_cloud, const Eigen::Vector3d& vi
         }
         StageTimer timer(t_verify);
         Verdict v = verify(*scene, scene_points, region, claimed, model, T, viewpoint, o);
-        log_->debug("region {} model '{}': support {:.2f}, visible {:.2f}, colour {:.2f}, "
-                    "fitness {:.2f}, score {:.2f} (coarse {:.2f}), overlap {:.2f}",
-                    r, models_[c.model].id, v.support, v.visible, v.colour, v.fitness, v.score,
-                    c.verdict.score, v.overlap);
+        log_->debug(
+            "region {} model '{}': support {:.2f}, visible {:.2f}, colour {:.2f}, "
+            "fitness {:.2f}, score {:.2f} (coarse {:.2f}), overlap {:.2f}",
+            r, models_[c.model].id, v.support, v.visible, v.colour, v.fitness, v.score,
+            c.verdict.score, v.overlap);
         if (v.visible < o.min_visible || v.fitness < o.min_fitness || v.overlap > o.max_overlap)
           continue;
         // Support is judged on the points still free, so a second instance counts.

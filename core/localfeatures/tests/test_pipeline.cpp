@@ -1,13 +1,12 @@
 // Edge cases of the pipeline on small synthetic clouds.
-#include <cmath>
-#include <limits>
-
 #include <doctest/doctest.h>
+#include <pcl/common/transforms.h>
 #include <spdlog/sinks/null_sink.h>
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include <pcl/common/transforms.h>
+#include <cmath>
+#include <limits>
 
 #include "sortcell/conformance/recogniser_contract.hpp"
 #include "sortcell/localfeatures/pipeline.hpp"
@@ -19,7 +18,8 @@ namespace {
 
 std::shared_ptr<spdlog::logger> quiet() {
   if (std::getenv("SORTCELL_TEST_LOG")) {
-    auto log = std::make_shared<spdlog::logger>("test", std::make_shared<spdlog::sinks::stderr_sink_mt>());
+    auto log =
+        std::make_shared<spdlog::logger>("test", std::make_shared<spdlog::sinks::stderr_sink_mt>());
     log->set_level(spdlog::level::debug);
     return log;
   }
@@ -110,7 +110,8 @@ TEST_CASE("the box model standing on the table is found where it stands") {
     CAPTURE(to_string(kind));
     auto p = make(kind);
     Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
-    truth.translate(Eigen::Vector3d(0.5, 0.1, 0.0)).rotate(Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitZ()));
+    truth.translate(Eigen::Vector3d(0.5, 0.1, 0.0))
+        .rotate(Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitZ()));
     auto scene = table();
     // Only the faces the camera sees, as a sensor would.
     const auto model = box_model();
