@@ -6,7 +6,7 @@ if(SORTCELL_BUILD_TESTS)
     SOURCES tests/main.cpp tests/test_pcd_source.cpp
     LIBRARIES sortcell::scene)
   # The independent renderer of the "rendered by an independent ray caster" case: the
-  # system's python3 first (Debian's python3-numpy and python3-open3d live there).
+  # system's python3 first (Debian's python3-numpy lives there).
   find_program(SORTCELL_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
   find_program(SORTCELL_PYTHON3 NAMES python3)
   target_compile_definitions(pcd.contract PRIVATE

@@ -1,19 +1,18 @@
 #!/usr/bin/env python3
 """An independent renderer for the pcd source's tests: numpy ray casting (Moller-Trumbore on
-the mesh, read by Open3D; the table an analytic plane), not sortcell's rasteriser. Renders a
+an ASCII PLY mesh read here; the table an analytic plane), not sortcell's rasteriser. Renders a
 mesh standing on a table, seen by a Kinect v1-like pinhole camera with Gaussian depth noise,
 and writes the files of DESIGN.md by hand (no PCL): scene.pcd (binary, organised, x y z rgb
 with rgb a packed float and alpha 0, NaN where no ray hits), camera.yaml (nested 4x4),
 truth.xml, and hits.txt (pixels that hit anything, pixels that hit the mesh).
 
 usage: raycast_scene.py MESH.ply OUT_DIR
-exit 77 when numpy or Open3D is missing (the test is skipped then).
+exit 77 when numpy is missing (the test is skipped then).
 """
 import sys
 
 try:
     import numpy as np
-    import open3d as o3d
 except ImportError:
     sys.exit(77)
 
@@ -33,15 +32,39 @@ def look_at(eye, target):
     return t
 
 
+def read_ascii_ply(path):
+    """Vertices, per-vertex colours (0..1, red where the file has none) and triangles."""
+    with open(path) as f:
+        if f.readline().strip() != "ply" or f.readline().split()[:2] != ["format", "ascii"]:
+            sys.exit(path + ": expected an ASCII PLY file")
+        counts, props, element = {}, [], None
+        for line in f:
+            words = line.split()
+            if words[:1] == ["element"]:
+                element, counts[words[1]] = words[1], int(words[2])
+            elif words[:1] == ["property"] and element == "vertex":
+                props.append(words[-1])
+            elif words[:1] == ["end_header"]:
+                break
+        rows = [f.readline().split() for _ in range(counts.get("vertex", 0))]
+        values = np.array(rows, dtype=float).reshape(-1, len(props))
+        faces = [f.readline().split() for _ in range(counts.get("face", 0))]
+    if not faces or any(face[0] != "3" for face in faces):
+        sys.exit(path + ": expected a triangle mesh")
+    column = {name: i for i, name in enumerate(props)}
+    vertices = values[:, [column["x"], column["y"], column["z"]]]
+    if all(c in column for c in ("red", "green", "blue")):
+        colours = values[:, [column["red"], column["green"], column["blue"]]] / 255.0
+    else:
+        colours = np.tile([0.8, 0.1, 0.1], (len(vertices), 1))
+    return vertices, colours, np.array([face[1:4] for face in faces], dtype=int)
+
+
 def main(mesh_file, out):
-    fruit = o3d.io.read_triangle_mesh(mesh_file)
-    if not fruit.has_triangles():
-        sys.exit("cannot read " + mesh_file)
-    lo, hi = fruit.get_min_bound(), fruit.get_max_bound()
+    vertices, colours, triangles = read_ascii_ply(mesh_file)
+    lo, hi = vertices.min(0), vertices.max(0)
     position = np.array([0.55, 0.05, 0.0])
-    fruit.translate(position - np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]]))
-    if not fruit.has_vertex_colors():
-        fruit.paint_uniform_color([0.8, 0.1, 0.1])
+    vertices = vertices + position - np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]])
     pose = look_at(np.array([1.2, -0.1, 0.7]), np.array([0.55, 0.0, 0.0]))
     u, v = np.meshgrid(np.arange(W), np.arange(H))
     directions = np.stack([(u - CX) / F, (v - CY) / F, np.ones_like(u, dtype=float)], -1)
@@ -57,10 +80,7 @@ def main(mesh_file, out):
 
     # The mesh, ray by ray against every triangle (Moller-Trumbore), only for the pixels
     # inside its projected bounding box.
-    vertices = np.asarray(fruit.vertices)
-    colours = np.asarray(fruit.vertex_colors)
-    triangles = np.asarray(fruit.triangles)
-    lo, hi = fruit.get_min_bound(), fruit.get_max_bound()
+    lo, hi = vertices.min(0), vertices.max(0)
     corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
                         for z in (lo[2], hi[2])])
     in_camera = (corners - eye) @ pose[:3, :3]

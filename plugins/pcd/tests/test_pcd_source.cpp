@@ -229,7 +229,7 @@ TEST_CASE("pcd: a scene written by another tool (raw binary PCD, nested camera, 
 // A whole scene from an independent renderer (raycast_scene.py: numpy ray casting of the
 // bundled apple mesh on a table, files written without PCL): every hit pixel loads, and in
 // the robot frame the points lie on the table or inside the apple's true box.
-TEST_CASE("pcd: a scene rendered by an independent ray caster (Python, numpy, Open3D)") {
+TEST_CASE("pcd: a scene rendered by an independent ray caster (Python and numpy)") {
   TestEnvironment env;
   const fs::path dir = env.root() / "raycast";
   fs::create_directories(dir);
@@ -238,7 +238,7 @@ TEST_CASE("pcd: a scene rendered by an independent ray caster (Python, numpy, Op
   const int status = std::system(command.c_str());
   if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) == 77 ||
       WEXITSTATUS(status) == 127) {
-    MESSAGE("python3 with numpy and Open3D missing, skipped: " << command);
+    MESSAGE("python3 with numpy missing, skipped: " << command);
     return;
   }
   REQUIRE_MESSAGE(WEXITSTATUS(status) == 0, command);
