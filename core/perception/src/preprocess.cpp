@@ -62,6 +62,18 @@ Cloud::Ptr to_robot_frame(const Cloud& camera_cloud, const Eigen::Isometry3d& T_
   return out;
 }
 
+namespace {
+// The organisation and header of the camera cloud, the sensor pose of the robot frame.
+void take_layout(const Cloud& camera_cloud, Cloud& out) {
+  out.width = camera_cloud.width;
+  out.height = camera_cloud.height;
+  out.is_dense = camera_cloud.is_dense;
+  out.header = camera_cloud.header;
+  out.sensor_origin_ = Eigen::Vector4f::Zero();
+  out.sensor_orientation_ = Eigen::Quaternionf::Identity();
+}
+}  // namespace
+
 void to_robot_frame(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_camera,
                     Cloud& out) {
   const Eigen::Isometry3f T = T_robot_camera.cast<float>();
@@ -71,12 +83,7 @@ void to_robot_frame(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_
     if (finite(p)) p.getVector3fMap() = T * p.getVector3fMap();
     out.points[i] = p;
   }
-  out.width = camera_cloud.width;
-  out.height = camera_cloud.height;
-  out.is_dense = camera_cloud.is_dense;
-  out.header = camera_cloud.header;
-  out.sensor_origin_ = Eigen::Vector4f::Zero();
-  out.sensor_orientation_ = Eigen::Quaternionf::Identity();
+  take_layout(camera_cloud, out);
 }
 
 Indices to_robot_frame_and_crop(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_camera,
@@ -95,12 +102,7 @@ Indices to_robot_frame_and_crop(const Cloud& camera_cloud, const Eigen::Isometry
     }
     out.points[i] = p;
   }
-  out.width = camera_cloud.width;
-  out.height = camera_cloud.height;
-  out.is_dense = camera_cloud.is_dense;
-  out.header = camera_cloud.header;
-  out.sensor_origin_ = Eigen::Vector4f::Zero();
-  out.sensor_orientation_ = Eigen::Quaternionf::Identity();
+  take_layout(camera_cloud, out);
   return inside;
 }
 

@@ -27,7 +27,8 @@ set_tests_properties(pocketsphinx_spoken PROPERTIES LABELS "slow")
 
 # The session of `sortcell run` with spoken turns (`wav:` lines), on the simulator.
 add_executable(test_wav_session test_wav_session.cpp)
-target_link_libraries(test_wav_session PRIVATE sortcell_speech_parts sortcell_kernel doctest::doctest)
+target_link_libraries(test_wav_session PRIVATE sortcell_speech_parts sortcell_kernel
+  sortcell::conformance doctest::doctest)
 target_compile_definitions(test_wav_session PRIVATE SORTCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sortcell_target_defaults(test_wav_session)
 add_test(NAME session.wav COMMAND test_wav_session)

@@ -6,9 +6,9 @@
 
 #include <fstream>
 #include <map>
-#include <random>
 
 #include "audio.hpp"
+#include "sortcell/conformance/temp_dir.hpp"
 #include "sortcell/kernel/cell.hpp"
 #include "sortcell/kernel/session.hpp"
 #include "voice.hpp"
@@ -17,44 +17,29 @@ using namespace sortcell;
 
 namespace {
 
+using sortcell::conformance::TempDir;
 const std::filesystem::path kSource = SORTCELL_SOURCE_DIR;
 
-struct TempDir {
-  TempDir() {
-    std::random_device rd;
-    path =
-        std::filesystem::temp_directory_path() / ("sortcell-wav-session-" + std::to_string(rd()));
-    std::filesystem::create_directories(path);
+// Writes an espeak-ng WAV into `dir` for each (file name, text).
+void synthesise_turns(const TempDir& dir,
+                      const std::vector<std::pair<std::string, std::string>>& turns) {
+  for (const auto& [name, text] : turns) {
+    auto audio = speech::synthesise(text, speech::VoiceSettings{"en-us", 150, 50});
+    REQUIRE_MESSAGE(audio.ok(), (audio.ok() ? "" : audio.message()));
+    REQUIRE(speech::write_wav(dir.path / name, *audio).ok());
   }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-  std::filesystem::path path;
-};
+}
 
-}  // namespace
-
-TEST_CASE("the paper's dialogue from espeak-ng WAVs sorts three red apples left, two green right") {
-  TempDir dir;
-  const std::vector<std::string> turns = {"sort fruit", "place all red apples in the left basket",
-                                          "put all green apples in the right basket"};
-  {
-    std::ofstream script(dir.path / "dialogue.txt");
-    for (std::size_t i = 0; i < turns.size(); ++i) {
-      auto audio = speech::synthesise(turns[i], speech::VoiceSettings{"en-us", 150, 50});
-      REQUIRE_MESSAGE(audio.ok(), (audio.ok() ? "" : audio.message()));
-      const std::string name = "turn" + std::to_string(i + 1) + ".wav";
-      REQUIRE(speech::write_wav(dir.path / name, *audio).ok());
-      script << "wav: " << name << '\n';
-    }
-  }
+// The session of configs/fruit_cell_speech.yaml on the paper's world, its user
+// turns the `script` lines (naming WAVs in `dir`), its words spoken to dir/said.
+kernel::SessionReport run_spoken_session(const TempDir& dir, const std::string& script) {
+  std::ofstream(dir.path / "script.txt") << script;
   auto config = kernel::load_cell_config(kSource / "configs/fruit_cell_speech.yaml");
   REQUIRE_MESSAGE(config.ok(), (config.ok() ? "" : config.message()));
   kernel::CellOptions options;
   options.state_dir = dir.path / "state";
   YAML::Node speech;
-  speech["script"] = (dir.path / "dialogue.txt").string();
+  speech["script"] = (dir.path / "script.txt").string();
   speech["speak_to"] = "wav";  // no audio device here
   speech["wav_out"] = (dir.path / "said").string();
   options.param_overrides["speech"] = speech;
@@ -64,19 +49,30 @@ TEST_CASE("the paper's dialogue from espeak-ng WAVs sorts three red apples left,
   kernel::Session session(**cell, kernel::SessionOptions{});
   auto report = session.run();
   REQUIRE_MESSAGE(report.ok(), (report.ok() ? "" : report.message()));
-  INFO(report->to_json());
+  return *report;
+}
+
+}  // namespace
+
+TEST_CASE("the paper's dialogue from espeak-ng WAVs sorts three red apples left, two green right") {
+  TempDir dir;
+  synthesise_turns(dir, {{"turn1.wav", "sort fruit"},
+                         {"turn2.wav", "place all red apples in the left basket"},
+                         {"turn3.wav", "put all green apples in the right basket"}});
+  const auto report = run_spoken_session(dir, "wav: turn1.wav\nwav: turn2.wav\nwav: turn3.wav\n");
+  INFO(report.to_json());
 
   std::map<std::string, std::map<std::string, int>> where;
-  for (const auto& o : report->objects) ++where[o.name + "/" + o.colour][o.final_place];
+  for (const auto& o : report.objects) ++where[o.name + "/" + o.colour][o.final_place];
   CHECK(where["apple/red"]["left"] == 3);
   CHECK(where["apple/green"]["right"] == 2);
-  CHECK(report->completed);
+  CHECK(report.completed);
   // Both rules were heard; "sort fruit" may come back as "not understood"
   // (a short espeak-ng utterance, docs/speech.md), which the session answers.
   int heard = 0;
-  for (const auto& t : report->transcript) heard += t.speaker == "user";
+  for (const auto& t : report.transcript) heard += t.speaker == "user";
   CHECK(heard >= 2);
-  CHECK(report->rules_json.size() == 2);
+  CHECK(report.rules_json.size() == 2);
   // The robot's words were spoken to WAV files.
   CHECK(std::filesystem::exists(dir.path / "said" / "say_0001.wav"));
 }
@@ -85,64 +81,26 @@ TEST_CASE("a stop spoken while the arm moves (an espeak-ng WAV, polled) halts th
   TempDir dir;
   // "stop sorting": espeak-ng's bare "stop" at this voice is rejected as not
   // understood (docs/speech.md, known failures), which would test nothing here.
-  const std::vector<std::pair<std::string, std::string>> turns = {
-      {"place.wav", "place all red apples in the left basket"}, {"stop.wav", "stop sorting"}};
-  for (const auto& [name, text] : turns) {
-    auto audio = speech::synthesise(text, speech::VoiceSettings{"en-us", 150, 50});
-    REQUIRE_MESSAGE(audio.ok(), (audio.ok() ? "" : audio.message()));
-    REQUIRE(speech::write_wav(dir.path / name, *audio).ok());
-  }
-  std::ofstream(dir.path / "stop.txt") << "wav: place.wav\nwhile moving: wav: stop.wav\n";
-  auto config = kernel::load_cell_config(kSource / "configs/fruit_cell_speech.yaml");
-  REQUIRE(config.ok());
-  kernel::CellOptions options;
-  options.state_dir = dir.path / "state";
-  YAML::Node speech;
-  speech["script"] = (dir.path / "stop.txt").string();
-  speech["speak_to"] = "wav";
-  speech["wav_out"] = (dir.path / "said").string();
-  options.param_overrides["speech"] = speech;
-  auto cell = kernel::Cell::open(*config, options);
-  REQUIRE_MESSAGE(cell.ok(), (cell.ok() ? "" : cell.message()));
-  REQUIRE(kernel::Session::reset_world(**cell, kSource / "configs/worlds/paper.yaml").ok());
-  kernel::Session session(**cell, kernel::SessionOptions{});
-  auto report = session.run();
-  REQUIRE_MESSAGE(report.ok(), (report.ok() ? "" : report.message()));
-  INFO(report->to_json());
-  REQUIRE(report->transcript.size() >= 2);
-  CHECK(report->transcript[report->transcript.size() - 2].speaker == "user");
-  CHECK(report->transcript[report->transcript.size() - 2].text.find("stop") != std::string::npos);
-  CHECK(report->transcript.back().text == "Okay, I stop.");
-  CHECK(report->picks < 3);  // the round did not finish
-  CHECK(report->faults.empty());
+  synthesise_turns(dir, {{"place.wav", "place all red apples in the left basket"},
+                         {"stop.wav", "stop sorting"}});
+  const auto report = run_spoken_session(dir, "wav: place.wav\nwhile moving: wav: stop.wav\n");
+  INFO(report.to_json());
+  REQUIRE(report.transcript.size() >= 2);
+  CHECK(report.transcript[report.transcript.size() - 2].speaker == "user");
+  CHECK(report.transcript[report.transcript.size() - 2].text.find("stop") != std::string::npos);
+  CHECK(report.transcript.back().text == "Okay, I stop.");
+  CHECK(report.picks < 3);  // the round did not finish
+  CHECK(report.faults.empty());
 }
 
 TEST_CASE("bananas spoken with none on the table are heard, and the session says there are none") {
   TempDir dir;
-  auto audio = speech::synthesise("put the bananas in the left basket",
-                                  speech::VoiceSettings{"en-us", 150, 50});
-  REQUIRE_MESSAGE(audio.ok(), (audio.ok() ? "" : audio.message()));
-  REQUIRE(speech::write_wav(dir.path / "bananas.wav", *audio).ok());
-  std::ofstream(dir.path / "bananas.txt") << "wav: bananas.wav\n";
-  auto config = kernel::load_cell_config(kSource / "configs/fruit_cell_speech.yaml");
-  REQUIRE(config.ok());
-  kernel::CellOptions options;
-  options.state_dir = dir.path / "state";
-  YAML::Node speech;
-  speech["script"] = (dir.path / "bananas.txt").string();
-  speech["speak_to"] = "wav";
-  speech["wav_out"] = (dir.path / "said").string();
-  options.param_overrides["speech"] = speech;
-  auto cell = kernel::Cell::open(*config, options);
-  REQUIRE_MESSAGE(cell.ok(), (cell.ok() ? "" : cell.message()));
-  REQUIRE(kernel::Session::reset_world(**cell, kSource / "configs/worlds/paper.yaml").ok());
-  kernel::Session session(**cell, kernel::SessionOptions{});
-  auto report = session.run();
-  REQUIRE_MESSAGE(report.ok(), (report.ok() ? "" : report.message()));
-  INFO(report->to_json());
+  synthesise_turns(dir, {{"bananas.wav", "put the bananas in the left basket"}});
+  const auto report = run_spoken_session(dir, "wav: bananas.wav\n");
+  INFO(report.to_json());
   bool told = false;
-  for (const auto& t : report->transcript)
+  for (const auto& t : report.transcript)
     told = told || (t.speaker != "user" && t.text.find("no bananas") != std::string::npos);
   CHECK(told);
-  CHECK(report->picks == 0);
+  CHECK(report.picks == 0);
 }
