@@ -22,6 +22,10 @@ if(SORTCELL_SANITIZE STREQUAL "thread")
 elseif(SORTCELL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Under ASan, Eigen stops trusting malloc's 16-byte alignment and frees through its own
+  # offset header; PCL's uninstrumented libraries allocate clouds the plain way, so a
+  # cloud made there and freed here would be freed wrongly. Keep the libraries' scheme.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 # sortcell_target_defaults(<target>): the project's warnings on one of its own targets.

@@ -22,16 +22,21 @@ ctest --test-dir "$build" --output-on-failure -j "$jobs"
 step "out-of-tree plugin example"
 "$root/examples/third_party_plugin/check.sh" "$build"
 
-# Under the sanitizers: the tests of every part that does not need PCL's
-# recognition templates (those would cost a second PCL build on CI's two
-# cores; see docs/build.md for the full sanitizer run and its last result).
+# Under the sanitizers: every part but the local-feature recognisers (cshot, fpfh:
+# their PCL templates would cost a long second build on CI's two cores) and the
+# calibration and model-building tools; the session runs closed loop with the
+# default cell's plugins (see docs/build.md).
 asan_tests=(understanding_tests topic_tree_tests topic_tree_contract test_canopen simulator.contract
   socketcan.contract test_kernel test_program test_kinematics test_robot_language
-  test_robot_language_contract test_text_contract)
-asan_ctest='^(understanding_tests|topic_tree_tests|topic_tree_contract|canopen.unit|simulator.contract|socketcan.contract|kernel|program.unit|kinematics.arm|robot_language.unit|test_robot_language_contract|test_text_contract)$'
-# Under ThreadSanitizer: the parts that run threads of their own (the socketcan bus).
-tsan_tests=(test_canopen socketcan.contract)
-tsan_ctest='^(canopen.unit|socketcan.contract)$'
+  test_robot_language_contract test_text_contract perception_tests global_contract
+  synthetic.contract pcd.contract test_session sortcell_plugin_global sortcell_plugin_synthetic
+  sortcell_plugin_text sortcell_plugin_topic-tree sortcell_plugin_robot-language
+  sortcell_plugin_simulator)
+asan_ctest='^(understanding_tests|topic_tree_tests|topic_tree_contract|canopen.unit|simulator.contract|socketcan.contract|kernel|program.unit|kinematics.arm|robot_language.unit|test_robot_language_contract|test_text_contract|perception_tests|global_contract|synthetic.contract|pcd.contract|session)$'
+# Under ThreadSanitizer: the parts that run threads of their own (the socketcan bus,
+# the speech capture thread).
+tsan_tests=(test_canopen socketcan.contract test_speech_parts)
+tsan_ctest='^(canopen.unit|socketcan.contract|speech_parts)$'
 sanitized() {  # NAME SANITIZER CTEST-REGEX TARGET...
   local dir="${build}-$1" sanitizer="$2" regex="$3"
   shift 3

@@ -120,9 +120,10 @@ TEST_CASE("two touching objects in one cluster are reported as two") {
     const Eigen::Vector3d centre(0.55, 0.0, 0.0);
     const Eigen::Vector3d half(0.04 * std::cos(angle), 0.04 * std::sin(angle), 0.0);
     Cloud both;
+    const auto apple = test_apple();  // alive through the loops
     for (const Eigen::Vector3d& at :
          {Eigen::Vector3d(centre - half), Eigen::Vector3d(centre + half)})
-      for (auto p : *test_apple()) {
+      for (auto p : *apple) {
         p.getVector3fMap() += at.cast<float>();
         both.push_back(p);
       }

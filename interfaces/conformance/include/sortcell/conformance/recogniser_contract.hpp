@@ -196,7 +196,8 @@ TEST_CASE_TEMPLATE_DEFINE("recogniser contract", Traits, sortcell_recogniser_con
     if (!result.ok()) CHECK_FALSE(result.message().empty());
 
     auto flat = std::make_shared<Cloud>();
-    for (const auto& p : *render_frame(model.get(), pose, true))
+    const auto organised = render_frame(model.get(), pose, true);  // alive through the loop
+    for (const auto& p : *organised)
       if (std::isfinite(p.x)) flat->push_back(p);
     auto unorganised = recogniser->recognise(make_frame(flat, "unorganised"));
     REQUIRE_MESSAGE(unorganised.ok(), (unorganised.ok() ? std::string() : unorganised.message()));
