@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "sortcell/conformance/recogniser_contract.hpp"
+#include "sortcell/conformance/test_models.hpp"
 #include "sortcell/localfeatures/pipeline.hpp"
 
 using namespace sortcell;
@@ -169,19 +170,7 @@ namespace {
 
 // A sphere of radius `r` resting on z = 0, in one colour, lit from above.
 Cloud::Ptr ball(double r, std::uint8_t red, std::uint8_t green, std::uint8_t blue) {
-  auto cloud = std::make_shared<Cloud>();
-  const int n = 6000;
-  const double golden = M_PI * (3.0 - std::sqrt(5.0));
-  for (int i = 0; i < n; ++i) {
-    const double z = 1.0 - 2.0 * (i + 0.5) / n, rr = std::sqrt(1 - z * z);
-    const double shade = 0.75 + 0.25 * z;
-    auto p = point(r * rr * std::cos(golden * i), r * rr * std::sin(golden * i), r * z + r);
-    p.r = static_cast<std::uint8_t>(red * shade);
-    p.g = static_cast<std::uint8_t>(green * shade);
-    p.b = static_cast<std::uint8_t>(blue * shade);
-    cloud->push_back(p);
-  }
-  return cloud;
+  return sortcell::conformance::ellipsoid(r, r, r, red, green, blue);
 }
 
 // The index of the model found in `shown` rendered at (0.55, 0, 0), or -1.

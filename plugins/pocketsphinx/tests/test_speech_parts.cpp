@@ -41,10 +41,20 @@ Audio tone(double hz, double seconds, int rate, double amplitude = 8000.0) {
   return a;
 }
 
+// Seconds of faint Gaussian noise at 16 kHz: a quiet room, not digital silence.
+Audio hiss(double seconds, std::mt19937& rng) {
+  std::normal_distribution<double> noise(0.0, 30.0);
+  Audio a;
+  a.samples.resize(std::size_t(seconds * 16000));
+  for (auto& x : a.samples) x = std::int16_t(noise(rng));
+  return a;
+}
+
 Audio concat(std::initializer_list<Audio> parts) {
   Audio out;
   out.sample_rate = parts.begin()->sample_rate;
-  for (const auto& p : parts) out.samples.insert(out.samples.end(), p.samples.begin(), p.samples.end());
+  for (const auto& p : parts)
+    out.samples.insert(out.samples.end(), p.samples.begin(), p.samples.end());
   return out;
 }
 
@@ -100,13 +110,7 @@ TEST_CASE("resampling keeps a tone's frequency and removes what the new rate can
 
 TEST_CASE("the VAD finds speech-like sound between silences, and nothing in noise alone") {
   std::mt19937 rng(7);
-  std::normal_distribution<double> noise(0.0, 30.0);
-  auto quiet = [&](double s) {
-    Audio a;
-    a.samples.resize(std::size_t(s * 16000));
-    for (auto& x : a.samples) x = std::int16_t(noise(rng));
-    return a;
-  };
+  auto quiet = [&](double seconds) { return hiss(seconds, rng); };
   const Audio clip = concat({quiet(1.0), tone(300.0, 0.8, 16000), quiet(1.0)});
   const auto span = speech_span(clip, VadOptions{});
   // 0.8 s of tone plus about 0.25 s padding each side.
@@ -115,7 +119,8 @@ TEST_CASE("the VAD finds speech-like sound between silences, and nothing in nois
 
   // Streaming: two utterances, cut at the silence between them.
   Vad vad;
-  const Audio two = concat({quiet(0.5), tone(300.0, 0.5, 16000), quiet(1.0), tone(500.0, 0.5, 16000), quiet(1.0)});
+  const Audio two = concat(
+      {quiet(0.5), tone(300.0, 0.5, 16000), quiet(1.0), tone(500.0, 0.5, 16000), quiet(1.0)});
   int utterances = 0;
   for (std::size_t i = 0; i < two.samples.size(); i += 1600) {
     if (vad.feed(&two.samples[i], std::min<std::size_t>(1600, two.samples.size() - i))) {
@@ -128,15 +133,9 @@ TEST_CASE("the VAD finds speech-like sound between silences, and nothing in nois
 
 TEST_CASE("the capture thread keeps utterances until asked, and gives up after the timeout") {
   std::mt19937 rng(11);
-  std::normal_distribution<double> noise(0.0, 30.0);
-  auto quiet = [&](double s) {
-    Audio a;
-    a.samples.resize(std::size_t(s * 16000));
-    for (auto& x : a.samples) x = std::int16_t(noise(rng));
-    return a;
-  };
-  const Audio two = concat({quiet(0.5), tone(300.0, 0.5, 16000), quiet(1.0),
-                            tone(500.0, 0.5, 16000), quiet(1.0)});
+  auto quiet = [&](double seconds) { return hiss(seconds, rng); };
+  const Audio two = concat(
+      {quiet(0.5), tone(300.0, 0.5, 16000), quiet(1.0), tone(500.0, 0.5, 16000), quiet(1.0)});
   std::size_t pos = 0;  // read by the capture thread only
   Capture capture(
       [&](std::int16_t* out, std::size_t count) -> Result<Chunk> {
@@ -182,7 +181,9 @@ TEST_CASE("the capture thread keeps utterances until asked, and gives up after t
   CHECK(failing.take()->kind == Captured::Kind::Ended);
 }
 
-TEST_CASE("the grammar holds the lexicon's words, weights the scene, and leaves out unpronounceable words") {
+TEST_CASE(
+    "the grammar holds the lexicon's words, weights the scene, and leaves out unpronounceable "
+    "words") {
   auto lexicon = understanding::load_lexicon(SORTCELL_LEXICON_DIR "/en.yaml");
   REQUIRE_MESSAGE(lexicon.ok(), (lexicon.ok() ? "" : lexicon.message()));
   Vocabulary scene;
@@ -190,9 +191,10 @@ TEST_CASE("the grammar holds the lexicon's words, weights the scene, and leaves 
   scene.locations = {"left", "right"};
   auto knows = [](const std::string& w) { return w != "carambola" && w != "carambolas"; };
   const Grammar g = build_grammar(*lexicon, scene, knows, GrammarOptions{});
-  for (const char* word : {" basket", " bananas", " put", " please", " red", " left", " two", " stop"})
+  for (const char* word :
+       {" basket", " bananas", " put", " please", " red", " left", " two", " stop"})
     CHECK_MESSAGE(g.jsgf.find(word) != std::string::npos, word);
-  CHECK(g.jsgf.find("/3/ apple") != std::string::npos);  // the scene's object
+  CHECK(g.jsgf.find("/3/ apple") != std::string::npos);   // the scene's object
   CHECK(g.jsgf.find("/1/ banana") != std::string::npos);  // still there, lighter
   CHECK(g.jsgf.find("carambola") == std::string::npos);
   CHECK(std::find(g.skipped.begin(), g.skipped.end(), "carambola") != g.skipped.end());
