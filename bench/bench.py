@@ -253,9 +253,19 @@ class Bench:
             dirs = []
             for seed in range(1, self.n_scaling + 1):
                 d = os.path.join(data, f"k{k}", f"scene_{seed}")
-                run([self.sortcell, "synth", "--seed", str(100 * k + seed), "--objects", str(k),
-                     "--out", d])
-                dirs.append(d)
+                # Many objects apart may not fit a random draw on the table: draw again
+                # (another seed) a few times before the point is given up.
+                for draw in range(10):
+                    synth = subprocess.run(
+                        [self.sortcell, "synth", "--seed", str(100 * k + seed + 10000 * draw),
+                         "--objects", str(k), "--out", d], capture_output=True, text=True)
+                    if synth.returncode == 0:
+                        dirs.append(d)
+                        break
+                else:
+                    log(f"scaling: {k} objects apart do not fit the table: {synth.stderr.strip()}")
+            if not dirs:
+                continue
             self.objects_sets[k] = dirs
             for p in OURS:
                 log(f"scaling: {k} objects, {p}")
