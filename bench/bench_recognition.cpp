@@ -10,7 +10,8 @@
 //       process_ms), so every pipeline is scored by the same code.
 //   osd-truth --out DIR SCENE.pcd
 //       turns an OSD cloud's per-point labels into truth.xml (one "object" per label
-//       group 20-29, 30-39, ... at the centroid of its points) and camera.yaml (identity).
+//       group 20-29, 30-39, ... at the centroid of its points) and camera.yaml (a Kinect's
+//       intrinsics, identity pose; some OSD clouds are stored unorganised).
 //   variants --from LIBRARY --count N --out DIR
 //       a model library of N models: the given ones, then scaled and recoloured copies.
 //
@@ -276,9 +277,7 @@ int osd_truth(const std::string& pcd, const std::string& out_dir) {
   fs::create_directories(out_dir);
   if (auto s = scene::write_semantic_map(fs::path(out_dir) / "truth.xml", truth); !s)
     return fail(s.message());
-  Camera camera;
-  camera.intrinsics.width = static_cast<int>(cloud.width);
-  camera.intrinsics.height = static_cast<int>(cloud.height);
+  Camera camera;  // OSD was captured by a Kinect: the default intrinsics, identity pose
   if (auto s = scene::write_camera_yaml(fs::path(out_dir) / "camera.yaml", camera); !s)
     return fail(s.message());
   std::cout << out_dir << ": " << truth.objects.size() << " labelled objects\n";

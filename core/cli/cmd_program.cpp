@@ -244,12 +244,20 @@ int emit(const ProgramOptions& o) {
   Kinematics* arm = (*cell)->kinematics();
   if (!arm)
     return user_error("the cell " + (*cell)->config().file.string() + " has no arm (cell.arm)");
-  const YAML::Node& root = (*cell)->config().root;
-  YAML::Node section;
-  if (root["session"] && root["session"].IsMap()) section = root["session"]["programming"];
-  auto options = program::read_intention_options(section, (*cell)->config().file.string());
+  const auto& config = (*cell)->config();
+  auto options = program::read_cell_intention_options(config.root, config.file.string());
   if (!options) return user_error(options.error());
-  auto intention = program::interpret(last.coverage, *map, (*cell)->geometry(), *arm, *options);
+  auto limits = program::read_cell_limits(config.root, config.file.string());
+  if (!limits) return user_error(limits.error());
+  // As the session does: objects that cannot be sorted are left out, and said why.
+  auto runnable =
+      program::runnable(last.coverage, *map, (*cell)->geometry(), *arm, *options, *limits);
+  std::string reasons;
+  for (const auto& r : runnable.reasons) reasons += (reasons.empty() ? "" : "\n") + r;
+  if (runnable.coverage.empty()) return user_error("nothing can be sorted: " + reasons);
+  if (!reasons.empty()) std::cerr << "sortcell: warning: left out: " << reasons << '\n';
+  auto intention =
+      program::interpret(runnable.coverage, *map, (*cell)->geometry(), *arm, *options, *limits);
   if (!intention) return user_error(intention.error());
   auto language = (*cell)->get<LanguageBackend>("language");
   if (!language) return user_error(language.error());

@@ -173,3 +173,34 @@ TEST_CASE(
   CHECK(placement(*report).at("apple/red").at("left") == 2);
   CHECK(report->completed);
 }
+
+TEST_CASE("a fruit inside the front destination's box is explained and left; the others sort") {
+  TempDir state{"sortcell-session"};
+  // The default cell's front slot box (0.30 m around (0.95, 0, 0)) reaches over the table's
+  // front edge: an apple lying there cannot be picked without entering its walls.
+  const auto world = state.path / "world.yaml";
+  std::ofstream(world) << "seed: 2\nobjects:\n"
+                          "  - {name: apple, colour: red, pose: {x: 0.80, y: 0.09}}\n"
+                          "  - {name: apple, colour: red, pose: {x: 0.50, y: -0.10}}\n"
+                          "destinations: [{name: basket, location: left}]\n";
+  const auto script = state.path / "turns.txt";
+  std::ofstream(script) << "Put all red apples in the left basket.\n";
+  auto cell = open_session_cell({.config = kSource / "configs/fruit_cell.yaml",
+                                 .state_dir = state.path / "state",
+                                 .script = script,
+                                 .world = world});
+  REQUIRE_MESSAGE(cell.ok(), (cell.ok() ? "" : cell.message()));
+  Session session(**cell, {});
+  auto report = session.run();
+  REQUIRE(report.ok());
+  INFO(report->to_json());
+  const auto lines = robot_lines(*report);
+  const bool explained = std::any_of(lines.begin(), lines.end(), [](const std::string& l) {
+    return l.find("lies within the front destination's walls") != std::string::npos;
+  });
+  CHECK(explained);
+  CHECK(placement(*report).at("apple/red").at("left") == 1);
+  CHECK(placement(*report).at("apple/red").at("table") == 1);
+  CHECK(report->faults.empty());
+  CHECK(report->picks == 1);
+}

@@ -187,8 +187,8 @@ struct Session::Impl {
     if (auto s = take(bus, "joint_bus"); !s) return s;
     if (!cell.kinematics())
       return make_error("the cell has no arm (cell.arm in " + cell.config().file.string() + ")");
-    auto opts = program::read_intention_options(
-        section(cell.config().root, {"session", "intention"}), cell.config().file.string());
+    auto opts =
+        program::read_cell_intention_options(cell.config().root, cell.config().file.string());
     if (!opts) return opts.error();
     intention_options = *opts;
     auto limits = program::read_cell_limits(cell.config().root, cell.config().file.string());
@@ -234,23 +234,16 @@ struct Session::Impl {
   // Programs and runs one round for the covered objects. false: the round could not run.
   bool execute(const std::vector<Coverage>& coverage, const SemanticMap& map) {
     ++round;
-    // Each rule on its own first: a rule whose targets are out of reach is
-    // explained and forgotten (it could never run), the others go ahead.
-    std::vector<Coverage> runnable;
-    for (const auto& c : coverage) {
-      if (c.object_ids.empty()) continue;
-      auto alone =
-          program::interpret({c}, map, cell.geometry(), *cell.kinematics(), intention_options);
-      if (alone) {
-        runnable.push_back(c);
-        continue;
-      }
-      say(fill(words("unreachable"), "reason", alone.message()));
-      if (auto s = matcher->forget(c.rule.id); !s) spdlog::warn("{}", s.message());
-    }
-    if (runnable.empty()) return false;
-    auto intention =
-        program::interpret(runnable, map, cell.geometry(), *cell.kinematics(), intention_options);
+    // Each object on its own first: one that cannot be sorted is explained and left
+    // on the table, a rule left with nothing is forgotten (it could never run).
+    auto runnable = program::runnable(coverage, map, cell.geometry(), *cell.kinematics(),
+                                      intention_options, execution.limits);
+    for (const auto& reason : runnable.reasons) say(fill(words("unreachable"), "reason", reason));
+    for (int id : runnable.dropped_rules)
+      if (auto s = matcher->forget(id); !s) spdlog::warn("{}", s.message());
+    if (runnable.coverage.empty()) return false;
+    auto intention = program::interpret(runnable.coverage, map, cell.geometry(), *cell.kinematics(),
+                                        intention_options, execution.limits);
     if (!intention) return internal(intention.message());
     auto source_text = backend->emit(*intention);
     if (!source_text) return internal(source_text.message());

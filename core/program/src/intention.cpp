@@ -1,5 +1,6 @@
 #include "sortcell/program/intention.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -125,9 +126,15 @@ Result<IntentionOptions> read_intention_options(const YAML::Node& node, const st
   return o;
 }
 
+Result<IntentionOptions> read_cell_intention_options(const YAML::Node& root,
+                                                     const std::string& file) {
+  if (!root.IsMap() || !root["session"] || !root["session"].IsMap()) return IntentionOptions{};
+  return read_intention_options(root["session"]["intention"], file);
+}
+
 Result<Intention> interpret(const std::vector<Coverage>& coverage, const SemanticMap& map,
                             const CellGeometry& cell, const Kinematics& arm,
-                            const IntentionOptions& options) {
+                            const IntentionOptions& options, const MotionLimits& limits) {
   Intention intention;
   intention.home = cell.home;
   const double table_z = cell.table_min.z();
@@ -215,6 +222,18 @@ Result<Intention> interpret(const std::vector<Coverage>& coverage, const Semanti
       t.place_above = t.place + Eigen::Vector3d(0, 0, options.approach_distance);
 
       const double travel = std::max({intention.safe_height, t.approach.z(), t.place_above.z()});
+      // The tool comes straight down to the grasp: not through a destination's walls.
+      for (double z = t.grasp.z(); z < travel; z += 0.01) {
+        if (const DestinationSlot* slot =
+                destination_containing(cell, limits, {t.grasp.x(), t.grasp.y(), z})) {
+          char buf[160];
+          std::snprintf(buf, sizeof buf, "%.2f m square around %s", limits.destination_size,
+                        at(slot->position).c_str());
+          return make_error("the " + label + " at " + at(c) + " lies within the " + slot->location +
+                            " destination's walls (" + buf +
+                            ", cell.limits): the gripper cannot reach down to it");
+        }
+      }
       for (const auto& [point, yaw_at] :
            {std::pair{t.grasp, t.yaw}, std::pair{t.approach, t.yaw},
             std::pair{Eigen::Vector3d(t.grasp.x(), t.grasp.y(), travel), t.yaw}}) {
@@ -233,6 +252,34 @@ Result<Intention> interpret(const std::vector<Coverage>& coverage, const Semanti
     }
   }
   return intention;
+}
+
+Runnable runnable(const std::vector<Coverage>& coverage, const SemanticMap& map,
+                  const CellGeometry& cell, const Kinematics& arm, const IntentionOptions& options,
+                  const MotionLimits& limits) {
+  Runnable out;
+  for (const auto& c : coverage) {
+    if (c.object_ids.empty()) continue;
+    Coverage kept = c;
+    kept.object_ids.clear();
+    for (int id : c.object_ids) {
+      Coverage one = c;
+      one.object_ids = {id};
+      auto alone = interpret({one}, map, cell, arm, options, limits);
+      if (alone) {
+        kept.object_ids.push_back(id);
+      } else if (std::find(out.reasons.begin(), out.reasons.end(), alone.message()) ==
+                 out.reasons.end()) {
+        out.reasons.push_back(alone.message());  // a destination out of reach: once per rule
+      }
+    }
+    if (kept.object_ids.empty()) {
+      out.dropped_rules.push_back(c.rule.id);
+    } else {
+      out.coverage.push_back(std::move(kept));
+    }
+  }
+  return out;
 }
 
 }  // namespace sortcell::program

@@ -146,15 +146,11 @@ class Checker {
                          p.z() - table_z_, limits_.table_clearance));
       return false;
     }
-    const double half = 0.5 * limits_.destination_size;
-    for (const auto& slot : cell_.slots) {
-      const Eigen::Vector3d& c = slot.position;
-      if (std::abs(p.x() - c.x()) < half && std::abs(p.y() - c.y()) < half &&
-          p.z() < c.z() + limits_.destination_height - 1e-6 && p.z() > c.z() - 1e-6) {
-        refuse(i, at + " enters the " + slot.location + " destination" +
-                      fmt(" (its walls reach z = %.3f m)", c.z() + limits_.destination_height));
-        return false;
-      }
+    if (const DestinationSlot* slot = destination_containing(cell_, limits_, p)) {
+      refuse(i, at + " enters the " + slot->location + " destination" +
+                    fmt(" (its walls reach z = %.3f m)",
+                        slot->position.z() + limits_.destination_height));
+      return false;
     }
     return true;
   }
@@ -345,6 +341,18 @@ Result<MotionLimits> read_motion_limits(const YAML::Node& node, const std::strin
 Result<MotionLimits> read_cell_limits(const YAML::Node& root, const std::string& file) {
   if (!root.IsMap() || !root["cell"] || !root["cell"].IsMap()) return MotionLimits{};
   return read_motion_limits(root["cell"]["limits"], file);
+}
+
+const DestinationSlot* destination_containing(const CellGeometry& cell, const MotionLimits& limits,
+                                              const Eigen::Vector3d& p) {
+  const double half = 0.5 * limits.destination_size;
+  for (const auto& slot : cell.slots) {
+    const Eigen::Vector3d& c = slot.position;
+    if (std::abs(p.x() - c.x()) < half && std::abs(p.y() - c.y()) < half &&
+        p.z() < c.z() + limits.destination_height - 1e-6 && p.z() > c.z() - 1e-6)
+      return &slot;
+  }
+  return nullptr;
 }
 
 std::vector<Violation> check_motion(const ExecutionMatrix& matrix, const Kinematics& arm,

@@ -105,6 +105,44 @@ TEST_CASE("unreachable destinations and objects are reported in words") {
   CHECK(wide.message().find("is 250 mm wide; the gripper opens to 140 mm") != std::string::npos);
 }
 
+TEST_CASE("a fruit inside a destination's box is left out, said why, and the rest still sorts") {
+  // The default cell's front slot (0.95, 0, 0): its 0.30 m box reaches over the table's edge.
+  CellGeometry g = cell();
+  g.slots.push_back({"front", {0.95, 0.0, 0.0}});
+  SemanticMap map;
+  map.objects = {fruit(1, "apple", "red", {0.80, 0.09, 0.037}, {0.08, 0.08, 0.074}),
+                 fruit(2, "apple", "red", {0.50, 0.10, 0.037}, {0.08, 0.08, 0.074}),
+                 fruit(3, "plum", "", {0.81, 0.30, 0.02}, {0.04, 0.04, 0.04}),
+                 basket(7, "left", {0.35, 0.65, 0.06})};
+  auto in = interpret({covering({1}, map.objects[3])}, map, g, arm());
+  REQUIRE_FALSE(in.ok());
+  CHECK(in.message() ==
+        "the red apple at (0.80, 0.09, 0.04) lies within the front destination's walls (0.30 m "
+        "square around (0.95, 0.00, 0.00), cell.limits): the gripper cannot reach down to it");
+  // Beside the box (|y| > 0.15), and with a smaller box, the same spot is fine.
+  CHECK(interpret({covering({3}, map.objects[3])}, map, g, arm()).ok());
+  program::MotionLimits small;
+  small.destination_size = 0.2;
+  CHECK(interpret({covering({1}, map.objects[3])}, map, g, arm(), {}, small).ok());
+
+  auto run = program::runnable({covering({1, 2, 3}, map.objects[3])}, map, g, arm());
+  REQUIRE(run.coverage.size() == 1);
+  CHECK(run.coverage[0].object_ids == std::vector<int>{2, 3});
+  REQUIRE(run.reasons.size() == 1);
+  CHECK(run.reasons[0].find("the red apple at (0.80, 0.09, 0.04)") == 0);
+  CHECK(run.dropped_rules.empty());
+
+  // A rule whose only object cannot be sorted is dropped; a far destination is said once.
+  auto none = program::runnable({covering({1}, map.objects[3])}, map, g, arm());
+  CHECK(none.coverage.empty());
+  CHECK(none.dropped_rules == std::vector<int>{1});
+  map.objects[3].pose.translation() = Eigen::Vector3d(1.60, 0.60, 0.10);
+  auto far = program::runnable({covering({2, 3}, map.objects[3])}, map, g, arm());
+  CHECK(far.reasons ==
+        std::vector<std::string>{"the left basket at (1.60, 0.60, 0.10) is out of reach"});
+  CHECK(far.dropped_rules == std::vector<int>{1});
+}
+
 TEST_CASE("a destination without a pose in the map stands in its cell slot") {
   SemanticMap map;
   map.objects = {fruit(1, "apple", "red", {0.45, -0.10, 0.037}, {0.08, 0.08, 0.074})};

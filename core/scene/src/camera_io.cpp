@@ -83,7 +83,7 @@ Result<Camera> parse_camera(const YAML::Node& node, const std::string& file) {
     auto v = detail::get_number(file, node[key], key);
     if (!v) return v.error();
     if (*v < 1 || *v > 100000 || std::floor(*v) != *v) {
-      return make_error(diag(file, node[key], std::string(key) + ": expected a positive integer"));
+      return make_error(diag(file, node[key], std::string(key) + ": expected a positive integer up to 100000"));
     }
     *target = static_cast<int>(*v);
   }

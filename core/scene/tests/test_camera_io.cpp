@@ -83,7 +83,7 @@ TEST_CASE("camera.yaml: errors name file, line and what was expected") {
       {"width: 640\nheight: [480\n", "error:"},
       {"width: -3\nheight: 480\nfx: 525\nfy: 525\ncx: 319.5\ncy: 239.5\n"
        "T_robot_camera: [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]\n",
-       ":1:8: error: width: expected a positive integer"},
+       ":1:8: error: width: expected a positive integer up to 100000"},
   };
   int n = 0;
   for (const auto& c : cases) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sortcell/program/safety.hpp"
 #include "sortcell/result.hpp"
 #include "sortcell/rule_matcher.hpp"
 #include "sortcell/services.hpp"
@@ -28,12 +29,27 @@ struct IntentionOptions {
 // Reads the options from a YAML map (keys as the field names); every problem
 // reported as FILE:LINE:COL: error: message. A null node gives the defaults.
 Result<IntentionOptions> read_intention_options(const YAML::Node& node, const std::string& file);
+// The same from a whole cell config document (its session.intention, when there is one).
+Result<IntentionOptions> read_cell_intention_options(const YAML::Node& config_root,
+                                                     const std::string& file);
 
 // One PickPlaceTask per covered object, in rule order. Errors say what is out
-// of reach in words: "the left basket at (1.60, 0.60, 0.10) is out of reach".
+// of reach in words: "the left basket at (1.60, 0.60, 0.10) is out of reach", or
+// that the gripper would have to reach down into a destination's box (`limits`).
 Result<Intention> interpret(const std::vector<Coverage>& coverage, const SemanticMap& map,
                             const CellGeometry& cell, const Kinematics& arm,
-                            const IntentionOptions& options = {});
+                            const IntentionOptions& options = {}, const MotionLimits& limits = {});
+
+// What of `coverage` can run: each covered object that interpret() refuses on its
+// own is left out, so one fruit at an awkward spot does not hold up the others.
+struct Runnable {
+  std::vector<Coverage> coverage;    // the rules with the objects that can be sorted
+  std::vector<std::string> reasons;  // why the others cannot, each said once
+  std::vector<int> dropped_rules;    // ids of rules left with nothing to sort
+};
+Runnable runnable(const std::vector<Coverage>& coverage, const SemanticMap& map,
+                  const CellGeometry& cell, const Kinematics& arm,
+                  const IntentionOptions& options = {}, const MotionLimits& limits = {});
 
 // "big red apple", "left basket": how objects are named in programs and messages.
 std::string describe_object(const SceneObject& object);

@@ -53,6 +53,11 @@ std::vector<Violation> check_motion(const ExecutionMatrix& matrix, const Kinemat
                                     const CellGeometry& cell, const MotionLimits& limits,
                                     std::size_t max_violations = 10);
 
+// The slot whose destination box (`destination_size` square, from the slot's z up to
+// `destination_height`) holds `p`, or none. Every slot counts, with a container or not.
+const DestinationSlot* destination_containing(const CellGeometry& cell, const MotionLimits& limits,
+                                              const Eigen::Vector3d& p);
+
 // "row 12 (line 7, MOVEL P3)": how messages name a row (0-based `index`).
 std::string row_name(std::size_t index, const MatrixRow& row);
 
