@@ -2,27 +2,19 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <flann/flann.hpp>
+
+#include "sortcell/perception/point_index.hpp"
 
 namespace sortcell::global {
 
-// The model's points as a packed float array and FLANN's single k-d tree over them:
-// one batched search per ICP iteration instead of one PCL call (and its point
-// conversions) per source point.
 struct ModelAligner::Impl {
-  std::vector<float> xyz;
-  std::unique_ptr<flann::Index<flann::L2_Simple<float>>> tree;
+  Cloud::ConstPtr model;
+  perception::PointIndex index;  // one batched search per ICP iteration
 };
 
 ModelAligner::ModelAligner(Cloud::ConstPtr model) : impl_(std::make_unique<Impl>()) {
-  for (const auto& p : *model)
-    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
-      impl_->xyz.insert(impl_->xyz.end(), {p.x, p.y, p.z});
-  if (impl_->xyz.empty()) return;
-  flann::Matrix<float> data(impl_->xyz.data(), impl_->xyz.size() / 3, 3);
-  impl_->tree = std::make_unique<flann::Index<flann::L2_Simple<float>>>(
-      data, flann::KDTreeSingleIndexParams(10));
-  impl_->tree->buildIndex();
+  impl_->model = model;
+  impl_->index.build(*model);
 }
 ModelAligner::~ModelAligner() = default;
 ModelAligner::ModelAligner(ModelAligner&&) noexcept = default;
@@ -30,7 +22,7 @@ ModelAligner& ModelAligner::operator=(ModelAligner&&) noexcept = default;
 
 IcpResult ModelAligner::align(const Cloud& source, const IcpOptions& options) const {
   IcpResult result;
-  if (source.empty() || !impl_->tree) return result;
+  if (source.empty() || impl_->index.empty()) return result;
   std::vector<Eigen::Vector3d> src;
   for (const auto& p : source)
     if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
@@ -40,10 +32,6 @@ IcpResult ModelAligner::align(const Cloud& source, const IcpOptions& options) co
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   std::vector<float> query(3 * m), d2(m);
   std::vector<int> nn(m);
-  flann::Matrix<float> queries(query.data(), m, 3);
-  flann::Matrix<int> indices(nn.data(), m, 1);
-  flann::Matrix<float> dists(d2.data(), m, 1);
-  flann::SearchParams params(-1, 0.0f, false);
   Eigen::Matrix3Xd a(3, m), b(3, m);
   for (int it = 0; it < options.iterations; ++it) {
     // Coarse to fine: the first third of the iterations reach 3x farther, the
@@ -56,14 +44,13 @@ IcpResult ModelAligner::align(const Cloud& source, const IcpOptions& options) co
       const Eigen::Vector3f q = (T * src[i]).cast<float>();
       query[3 * i] = q.x(), query[3 * i + 1] = q.y(), query[3 * i + 2] = q.z();
     }
-    impl_->tree->knnSearch(queries, indices, dists, 1, params);
+    impl_->index.nearest(query, nn, d2);
     int n = 0;
     double sum2 = 0, sum = 0;
     for (std::size_t i = 0; i < m; ++i) {
       if (nn[i] < 0 || d2[i] > max2) continue;
       a.col(n) = Eigen::Vector3f(query[3 * i], query[3 * i + 1], query[3 * i + 2]).cast<double>();
-      const float* q = &impl_->xyz[3 * static_cast<std::size_t>(nn[i])];
-      b.col(n) = Eigen::Vector3f(q[0], q[1], q[2]).cast<double>();
+      b.col(n) = (*impl_->model)[static_cast<std::size_t>(nn[i])].getVector3fMap().cast<double>();
       sum2 += d2[i];
       sum += std::sqrt(d2[i]);
       ++n;

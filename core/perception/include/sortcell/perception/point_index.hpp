@@ -1,0 +1,35 @@
+// Exact nearest neighbours of many points in one call: a single k-d tree (FLANN)
+// searched on one thread. pcl::KdTreeFLANN enters an OpenMP region for every single
+// query, which was most of an ICP's time on clusters of a few hundred points.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "sortcell/types.hpp"
+
+namespace sortcell::perception {
+
+class PointIndex {
+ public:
+  PointIndex();
+  explicit PointIndex(const Cloud& cloud);
+  ~PointIndex();
+  PointIndex(PointIndex&&) noexcept;
+  PointIndex& operator=(PointIndex&&) noexcept;
+
+  // Indexes the cloud's finite points; the others are never returned.
+  void build(const Cloud& cloud);
+  bool empty() const;
+
+  // For each query point (x, y, z, x, y, z, ...; all finite) the index into the built
+  // cloud of the nearest point, and the squared distance to it; -1 and FLT_MAX when
+  // the index is empty.
+  void nearest(std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sortcell::perception
