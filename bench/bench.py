@@ -193,7 +193,15 @@ class Bench:
         run([self.rec_exe, "score", "--pipeline", pipeline, "--set", set_name, "--out",
              self.results, "--input", tsv, *extra])
 
-    def pcl_baseline(self, models, set_name, scenes):
+    def table_area(self):
+        """The default cell's work area (its table, 5 cm under to 30 cm over the top, as
+        `global` crops), as --work-area arguments for the peers."""
+        with open(os.path.join(CONFIGS, "fruit_cell.yaml")) as f:
+            table = yaml.safe_load(f)["cell"]["table"]
+        lo, hi = table["min"], table["max"]
+        return ["--work-area", *map(str, [lo[0], lo[1], lo[2] - 0.05, hi[0], hi[1], hi[2] + 0.30])]
+
+    def pcl_baseline(self, models, set_name, scenes, work_area=()):
         maps = os.path.join(self.tmp, "maps", "pcl-baseline", set_name)
         os.makedirs(maps, exist_ok=True)
         tsv = os.path.join(maps, "list.tsv")
@@ -201,19 +209,19 @@ class Bench:
             for d in scenes:
                 m = os.path.join(maps, os.path.basename(d) + ".xml")
                 out, ms = run(["nice", "-n", "10", self.pcl_exe, "--models", models, "--camera",
-                               os.path.join(d, "camera.yaml"), "--out", m,
+                               os.path.join(d, "camera.yaml"), "--out", m, *work_area,
                                os.path.join(d, "scene.pcd")])
                 j = json.loads(out)
                 self.extra_stages[("pcl-baseline", d)] = j.get("stages", {})
                 f.write(f"{d}\t{m}\t{j['pipeline_ms']}\t{ms}\t{j['cpu_ms']}\n")
         self.score_tsv("pcl-baseline", set_name, tsv)
 
-    def open3d(self, models, set_name, scenes):
+    def open3d(self, models, set_name, scenes, work_area=()):
         maps = os.path.join(self.tmp, "maps", "open3d", set_name)
         tsv = os.path.join(maps, "list.tsv")
         os.makedirs(maps, exist_ok=True)
         run(["nice", "-n", "10", "/usr/bin/python3", os.path.join(ROOT, "bench", "open3d_pipeline.py"),
-             "--models", models, "--out-dir", maps, "--tsv", tsv, *scenes])
+             "--models", models, "--out-dir", maps, "--tsv", tsv, *work_area, *scenes])
         self.score_tsv("open3d", set_name, tsv)
 
     def recognition(self):
@@ -242,8 +250,8 @@ class Bench:
                 log(f"set {s}: {p} ({len(scenes)} scenes)")
                 self.ours(p, self.fruit_config(p), s, scenes)
             log(f"set {s}: pcl-baseline ({self.n_pcl}), open3d ({self.n_open3d})")
-            self.pcl_baseline(fruit, s, scenes[: self.n_pcl])
-            self.open3d(fruit, s, scenes[: self.n_open3d])
+            self.pcl_baseline(fruit, s, scenes[: self.n_pcl], self.table_area())
+            self.open3d(fruit, s, scenes[: self.n_open3d], self.table_area())
 
     def scaling(self):
         parts = self.a.scaling.split(",")
@@ -616,7 +624,10 @@ def write_report(b, rows, args):
       "r = 2 cm, matches below 0.25, geometric consistency 1 cm / 5; every cluster reported). "
       "`open3d` is Open3D's global registration (`bench/open3d_pipeline.py`: 5 mm voxels, "
       "plane removed, FPFH, RANSAC on mutual feature matches, point-to-plane ICP, one model at a "
-      "time, one instance per model, accepted at ICP fitness >= 0.25).\n")
+      "time, one instance per model, accepted at ICP fitness >= 0.25; where several models fit "
+      "one place, within 3 cm, the best fitness is kept). On the fruit sets both peers get the "
+      "crop sortcell's recognisers make: the scene in the robot frame, cut to the default cell's "
+      "table (5 cm under to 30 cm over its top), so the baskets beside it are not searched.\n")
     w("Scoring (one code path for all, `sortcell-bench-recognition`): a recognition is accurate "
       "when its name (and for apples its colour) equals the truth's and its centre lies within "
       "2 cm; false = named recognitions matching no truth object, as a share of the truth "

@@ -7,11 +7,15 @@ objects with a 5 mm voxel: voxel down-sampling, normals (radius 2 voxels), FPFH 
 distance checkers, 100000 iterations / 0.999 confidence), point-to-plane ICP (1.5 voxels:
 the tutorial's 0.4 voxel refines on full-resolution clouds; on the 5 mm voxels used here it
 finds no correspondences).
-The dominant plane is removed first (Open3D's segment_plane). One model at a time, as
+With --work-area the scene is first moved into the robot frame and cropped to that box,
+the crop sortcell's recognisers make to the cell's table. The dominant plane is then
+removed (Open3D's segment_plane). Registration alone names no object: where several
+models fit the same place (centres within --overlap), the best ICP fitness is kept. One model at a time, as
 Open3D does it: each model of the library is registered to the scene once and reported
 when the ICP fitness reaches --min-fitness.
 
-  open3d_pipeline.py --models LIB --out-dir MAPS --tsv LIST.tsv SCENE_DIR...
+  open3d_pipeline.py --models LIB --out-dir MAPS --tsv LIST.tsv
+                     [--work-area XMIN YMIN ZMIN XMAX YMAX ZMAX] SCENE_DIR...
 
 writes MAPS/<scene>.xml and appends "scene_dir map pipeline_ms process_ms cpu_ms" lines to the
 TSV; process_ms is what a fresh process needs for that scene alone (import, models,
@@ -76,7 +80,7 @@ def quaternion(r):
 def map_xml(objects):
     lines = ['<?xml version="1.0"?>', '<semantic_map frame="robot" stamp="0">']
     for i, (meta, pose, fitness) in enumerate(objects, 1):
-        centre = pose[:3, :3] @ np.array(meta["box_centre"], dtype=float) + pose[:3, 3]
+        centre = centre_of(meta, pose)
         qx, qy, qz, qw = quaternion(pose[:3, :3])
         ext = meta["extents"]
         lines.append(
@@ -90,6 +94,20 @@ def map_xml(objects):
     return "\n".join(lines) + "\n"
 
 
+def centre_of(meta, pose):
+    return pose[:3, :3] @ np.array(meta["box_centre"], dtype=float) + pose[:3, 3]
+
+
+def best_per_place(found, overlap):
+    """The fits in order of fitness, each dropped when a better one lies within `overlap`."""
+    kept = []
+    for meta, pose, fitness in sorted(found, key=lambda f: -f[2]):
+        c = centre_of(meta, pose)
+        if all(np.linalg.norm(c - centre_of(m, p)) >= overlap for m, p, _ in kept):
+            kept.append((meta, pose, fitness))
+    return kept
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--models", required=True)
@@ -98,6 +116,10 @@ def main():
     ap.add_argument("--voxel", type=float, default=0.005)
     ap.add_argument("--min-fitness", type=float, default=0.25)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--work-area", type=float, nargs=6, default=None,
+                    help="robot-frame box to keep: xmin ymin zmin xmax ymax zmax")
+    ap.add_argument("--overlap", type=float, default=0.03,
+                    help="fits whose centres lie closer than this (m) claim the same object")
     ap.add_argument("scenes", nargs="+")
     a = ap.parse_args()
     if hasattr(o3d.utility, "random"):
@@ -122,6 +144,12 @@ def main():
 
             t = time.perf_counter()
             c = time.process_time()
+            T_robot_scene = T
+            if a.work_area:
+                cloud.transform(T)
+                cloud = cloud.crop(o3d.geometry.AxisAlignedBoundingBox(
+                    np.array(a.work_area[:3]), np.array(a.work_area[3:])))
+                T_robot_scene = np.eye(4)
             down = cloud.voxel_down_sample(voxel)
             if len(down.points) > 100:
                 _, inliers = down.segment_plane(distance_threshold=0.01, ransac_n=3,
@@ -145,7 +173,8 @@ def main():
                 icp = reg.registration_icp(m_down, down, voxel * 1.5, ransac.transformation,
                                            reg.TransformationEstimationPointToPlane())
                 if icp.fitness >= a.min_fitness:
-                    found.append((meta, T @ icp.transformation, icp.fitness))
+                    found.append((meta, T_robot_scene @ icp.transformation, icp.fitness))
+            found = best_per_place(found, a.overlap)
             pipeline_ms = (time.perf_counter() - t) * 1000.0
             cpu_ms = (time.process_time() - c) * 1000.0
 

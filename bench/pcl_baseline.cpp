@@ -4,9 +4,11 @@
 // (model) and 3 cm (scene), SHOT352 with radius 2 cm, nearest-neighbour matches with a
 // squared descriptor distance below 0.25, geometric consistency with 1 cm bins and a
 // threshold of 5. Every model of the library is searched; every cluster is reported, as
-// the tutorial does (no verification step).
+// the tutorial does (no verification step). --work-area keeps only the scene points in
+// that robot-frame box first, the crop sortcell's recognisers make to the cell's table.
 //
-//   sortcell-bench-pcl-baseline --models LIBRARY --camera camera.yaml --out MAP.xml SCENE.pcd
+//   sortcell-bench-pcl-baseline --models LIBRARY --camera camera.yaml --out MAP.xml
+//                               [--work-area XMIN YMIN ZMIN XMAX YMAX ZMAX] SCENE.pcd
 //
 // Prints {"pipeline_ms", "cpu_ms", "model_ms", "stages": {...}, "instances"} on stdout. pipeline_ms
 // is the scene's work (model descriptors are prepared first and timed as model_ms).
@@ -94,6 +96,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   app.add_option("--camera", camera_path, "camera.yaml of the scene")->check(CLI::ExistingFile);
   app.add_option("--out", out, "Semantic map to write")->required();
+  std::vector<double> box;
+  app.add_option("--work-area", box, "Robot-frame box to keep: xmin ymin zmin xmax ymax zmax")
+      ->expected(6);
   app.add_option("SCENE", scene_path, "Scene cloud")->required()->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   const auto fail = [](const std::string& m) {
@@ -127,6 +132,20 @@ int main(int argc, char** argv) {
   auto scene = std::make_shared<pcl::PointCloud<Point>>();
   std::vector<int> kept;
   pcl::removeNaNFromPointCloud(**loaded, *scene, kept);
+  // Cropped: the scene in the robot frame, so the poses found are robot-frame poses.
+  Eigen::Isometry3d T_robot_scene = camera.T_robot_camera;
+  if (!box.empty()) {
+    const Eigen::Isometry3f T = camera.T_robot_camera.cast<float>();
+    auto cropped = std::make_shared<pcl::PointCloud<Point>>();
+    for (auto q : *scene) {
+      q.getVector3fMap() = T * q.getVector3fMap();
+      if (q.x >= box[0] && q.y >= box[1] && q.z >= box[2] && q.x <= box[3] && q.y <= box[4] &&
+          q.z <= box[5])
+        cropped->push_back(q);
+    }
+    scene = cropped;
+    T_robot_scene.setIdentity();
+  }
   stages.emplace_back("preprocess", ms_since(t));
   const Prepared s = prepare(scene, p.scene_ss, p, &stages);
 
@@ -161,8 +180,8 @@ int main(int argc, char** argv) {
     grouping_ms += ms_since(t_match);
 
     for (std::size_t k = 0; k < poses.size(); ++k) {
-      const Eigen::Isometry3d T_camera_model(poses[k].cast<double>());
-      const Eigen::Isometry3d T = camera.T_robot_camera * T_camera_model;
+      const Eigen::Isometry3d T_scene_model(poses[k].cast<double>());
+      const Eigen::Isometry3d T = T_robot_scene * T_scene_model;
       sortcell::SceneObject o;
       o.id = static_cast<int>(map.objects.size()) + 1;
       o.category = model.category, o.name = model.name, o.colour = model.colour;

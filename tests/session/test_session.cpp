@@ -20,12 +20,8 @@ namespace {
 
 const std::filesystem::path kSource = SORTCELL_SOURCE_DIR;
 
-SessionReport run_scene(const std::filesystem::path& state, const std::string& world,
-                        const std::string& script, const std::string& language = "auto") {
-  auto cell = open_session_cell({.config = kSource / "configs/fruit_cell.yaml",
-                                 .state_dir = state,
-                                 .script = kSource / script,
-                                 .world = kSource / world});
+SessionReport run_session(const SessionSetup& options, const std::string& language = "auto") {
+  auto cell = open_session_cell(options);
   REQUIRE_MESSAGE(cell.ok(), (cell.ok() ? "" : cell.message()));
   SessionOptions session_options;
   session_options.language = language;
@@ -33,6 +29,16 @@ SessionReport run_scene(const std::filesystem::path& state, const std::string& w
   auto report = session.run();
   REQUIRE_MESSAGE(report.ok(), (report.ok() ? "" : report.message()));
   return *report;
+}
+
+// A bundled world and script (paths in the source tree) on the default cell.
+SessionReport run_scene(const std::filesystem::path& state, const std::string& world,
+                        const std::string& script, const std::string& language = "auto") {
+  return run_session({.config = kSource / "configs/fruit_cell.yaml",
+                      .state_dir = state,
+                      .script = kSource / script,
+                      .world = kSource / world},
+                     language);
 }
 
 std::vector<std::string> robot_lines(const SessionReport& r) {
@@ -158,20 +164,16 @@ TEST_CASE(
   std::ofstream(script)
       << "Put all red apples in the back box.\nPlace all red apples in the left basket.\n";
 
-  auto cell = open_session_cell(
+  const auto report = run_session(
       {.config = config, .state_dir = state.path / "state", .script = script, .world = world});
-  REQUIRE_MESSAGE(cell.ok(), (cell.ok() ? "" : cell.message()));
-  Session session(**cell, {});
-  auto report = session.run();
-  REQUIRE(report.ok());
-  INFO(report->to_json());
-  const auto lines = robot_lines(*report);
+  INFO(report.to_json());
+  const auto lines = robot_lines(report);
   const bool explained = std::any_of(lines.begin(), lines.end(), [](const std::string& l) {
     return l.find("back box") != std::string::npos && l.find("out of reach") != std::string::npos;
   });
   CHECK(explained);
-  CHECK(placement(*report).at("apple/red").at("left") == 2);
-  CHECK(report->completed);
+  CHECK(placement(report).at("apple/red").at("left") == 2);
+  CHECK(report.completed);
 }
 
 TEST_CASE("a fruit inside the front destination's box is explained and left; the others sort") {
@@ -185,22 +187,18 @@ TEST_CASE("a fruit inside the front destination's box is explained and left; the
                           "destinations: [{name: basket, location: left}]\n";
   const auto script = state.path / "turns.txt";
   std::ofstream(script) << "Put all red apples in the left basket.\n";
-  auto cell = open_session_cell({.config = kSource / "configs/fruit_cell.yaml",
-                                 .state_dir = state.path / "state",
-                                 .script = script,
-                                 .world = world});
-  REQUIRE_MESSAGE(cell.ok(), (cell.ok() ? "" : cell.message()));
-  Session session(**cell, {});
-  auto report = session.run();
-  REQUIRE(report.ok());
-  INFO(report->to_json());
-  const auto lines = robot_lines(*report);
+  const auto report = run_session({.config = kSource / "configs/fruit_cell.yaml",
+                                   .state_dir = state.path / "state",
+                                   .script = script,
+                                   .world = world});
+  INFO(report.to_json());
+  const auto lines = robot_lines(report);
   const bool explained = std::any_of(lines.begin(), lines.end(), [](const std::string& l) {
     return l.find("lies within the front destination's walls") != std::string::npos;
   });
   CHECK(explained);
-  CHECK(placement(*report).at("apple/red").at("left") == 1);
-  CHECK(placement(*report).at("apple/red").at("table") == 1);
-  CHECK(report->faults.empty());
-  CHECK(report->picks == 1);
+  CHECK(placement(report).at("apple/red").at("left") == 1);
+  CHECK(placement(report).at("apple/red").at("table") == 1);
+  CHECK(report.faults.empty());
+  CHECK(report.picks == 1);
 }

@@ -201,6 +201,7 @@ Result<std::vector<WorldObject>> place_objects(const scene::WorldSpec& spec,
       o.size_class = entry.size;
       o.model = *model;
       o.scale = entry.scale * size_scale(entry.size);
+      if (auto box = catalogue.box(*model)) o.box_centre = box->center().cast<double>();
       samples.push_back(surface_samples(**mesh, 0.006f));
       if (entry.pose) {
         o.pose = *entry.pose;

@@ -388,6 +388,12 @@ Status SimWorld::load() {
     auto pose = read_pose(file, o["pose"]);
     if (!pose) return pose.error();
     out.pose = *pose;
+    if (o["box_centre"]) {  // absent in state saved before it was kept: the origin
+      auto c = detail::get_numbers(file, o["box_centre"], "box_centre");
+      if (!c) return c.error();
+      if (c->size() != 3) return make_error(diag(file, o["box_centre"], "expected [x, y, z]"));
+      out.box_centre = Eigen::Vector3d((*c)[0], (*c)[1], (*c)[2]);
+    }
     auto picked = read_pose(file, o["picked_from"]);
     if (!picked) return picked.error();
     out.picked_from = *picked;
@@ -429,6 +435,8 @@ Status SimWorld::save() const {
     out << YAML::Key << "size" << YAML::Value << o.size_class;
     out << YAML::Key << "model" << YAML::Value << o.model;
     out << YAML::Key << "scale" << YAML::Value << num(o.scale);
+    out << YAML::Key << "box_centre" << YAML::Value << YAML::Flow << YAML::BeginSeq
+        << num(o.box_centre.x()) << num(o.box_centre.y()) << num(o.box_centre.z()) << YAML::EndSeq;
     out << YAML::Key << "where" << YAML::Value << where_name(o.where);
     out << YAML::Key << "location" << YAML::Value << o.location;
     out << YAML::Key << "pose" << YAML::Value;
@@ -506,7 +514,7 @@ Result<int> SimWorld::grasp_at(const Eigen::Vector3d& tool_point, double radius)
   double best_distance = 0;
   for (auto& o : objects_) {
     if (o.where != WorldObject::Where::Table) continue;
-    const double d = horizontal_distance(o.pose.translation(), tool_point);
+    const double d = horizontal_distance(o.centre(), tool_point);
     if (!best || d < best_distance) {
       best = &o;
       best_distance = d;
@@ -539,16 +547,18 @@ Result<WorldObject> SimWorld::release_at(const Eigen::Vector3d& tool_point) {
     }
   }
   it->pose = it->picked_from;
+  // Set down with its box centre below the tool (or over the container).
+  const Eigen::Vector2d offset = (it->centre() - it->pose.translation()).head<2>();
   if (into) {
     it->where = WorldObject::Where::Destination;
     it->location = into->location;
     it->pose.translation() =
-        Eigen::Vector3d(into->position.x(), into->position.y(),
+        Eigen::Vector3d(into->position.x() - offset.x(), into->position.y() - offset.y(),
                         into->position.z() + it->picked_from.translation().z());
   } else {
     it->where = WorldObject::Where::Table;
     it->location.clear();
-    it->pose.translation().head<2>() = tool_point.head<2>();
+    it->pose.translation().head<2>() = tool_point.head<2>() - offset;
   }
   ++revision_;
   if (auto s = save(); !s) return s.error();

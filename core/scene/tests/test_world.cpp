@@ -74,16 +74,17 @@ destinations:
 
 TEST_CASE("world spec: calibration boards") {
   TempDir dir;
-  write_text(dir / "w.yaml",
-             "objects: []\nboards:\n  - {rows: 7, cols: 10, square: 0.03, pose: {x: 0.5, yaw: 90}}\n"
-             "  - {pose: {y: 0.1}}\n");
+  write_text(
+      dir / "w.yaml",
+      "objects: []\nboards:\n  - {rows: 7, cols: 10, square: 0.03, pose: {x: 0.5, yaw: 90}}\n"
+      "  - {pose: {y: 0.1}}\n");
   auto spec = scene::read_world_spec(dir / "w.yaml");
   REQUIRE_MESSAGE(spec.ok(), spec.message());
   REQUIRE(spec->boards.size() == 2);
   CHECK(spec->boards[0].square == doctest::Approx(0.03));
   CHECK(spec->boards[0].pose.translation().x() == doctest::Approx(0.5));
   CHECK(spec->boards[0].pose.linear()(1, 0) == doctest::Approx(1.0));  // x axis turned to +y
-  CHECK(spec->boards[1].rows == 7);  // defaults
+  CHECK(spec->boards[1].rows == 7);                                    // defaults
   CHECK(spec->boards[1].cols == 10);
   CHECK(spec->boards[1].square == doctest::Approx(0.025));
 }
@@ -102,7 +103,8 @@ TEST_CASE("world spec: errors carry file, line and column") {
       {"obj: []\n", ":1:1: error: world: unknown key 'obj'"},
       {"destinations:\n  - {location: left}\n  - {location: left}\n", "two containers"},
       {"", "the file is empty"},
-      {"boards:\n  - {rows: 2, pose: {x: 0.5}}\n", ":2:12: error: rows: expected an integer from 3"},
+      {"boards:\n  - {rows: 2, pose: {x: 0.5}}\n",
+       ":2:12: error: rows: expected an integer from 3"},
       {"boards:\n  - {rows: 7, cols: 10}\n", "board: missing key 'pose'"},
       {"boards:\n  - {square: 0, pose: {}}\n", "square: expected 0.002 to 0.5"},
       {"boards: {rows: 7}\n", "boards: expected a list"},
@@ -125,7 +127,8 @@ TEST_CASE("sim world: grasp and release, persisted across reopen") {
     auto world = scene::SimWorld::open(dir.path(), cell());
     REQUIRE_MESSAGE(world.ok(), world.message());
     CHECK((*world)->empty());
-    REQUIRE((*world)->reset({object("apple", 0.5, 0.1), object("apple", 0.6, -0.2)}, baskets()).ok());
+    REQUIRE(
+        (*world)->reset({object("apple", 0.5, 0.1), object("apple", 0.6, -0.2)}, baskets()).ok());
     CHECK((*world)->objects()[1].id == 2);
     const auto rev = (*world)->revision();
 
@@ -174,6 +177,30 @@ TEST_CASE("sim world: grasp and release, persisted across reopen") {
   REQUIRE(again.ok());
   CHECK((*again)->revision() == w.revision());
   CHECK((*again)->objects()[0].pose.translation().isApprox(Eigen::Vector3d(0.7, 0.0, 0.0)));
+}
+
+TEST_CASE("sim world: the gripper closes around the box centre, not the mesh origin") {
+  TempDir dir;
+  WorldObject pear = object("pear", 0.5, 0.0);
+  pear.pose = Eigen::Isometry3d(Eigen::Translation3d(0.5, 0.0, 0.0));
+  pear.box_centre = {0.05, 0.0, 0.03};  // a scanned mesh whose origin is off its middle
+  pear.scale = 0.8;
+  {
+    auto world = scene::SimWorld::open(dir.path(), cell());
+    REQUIRE(world.ok());
+    REQUIRE((*world)->reset({pear}, baskets()).ok());
+  }
+  auto world = scene::SimWorld::open(dir.path(), cell());  // box_centre saved and read back
+  REQUIRE(world.ok());
+  auto& w = **world;
+  CHECK(w.objects()[0].centre().isApprox(Eigen::Vector3d(0.54, 0.0, 0.024)));
+  auto at_origin = w.grasp_at({0.5, 0.0, 0.1}, 0.03);
+  REQUIRE_FALSE(at_origin.ok());
+  CHECK(at_origin.message().find("is 0.040 m away") != std::string::npos);
+  REQUIRE(w.grasp_at({0.54, 0.01, 0.1}, 0.03).ok());
+  auto down = w.release_at({0.70, 0.20, 0.2});
+  REQUIRE(down.ok());
+  CHECK(down->centre().head<2>().isApprox(Eigen::Vector2d(0.70, 0.20)));
 }
 
 TEST_CASE("sim world: a corrupt state file is reported and kept aside, never replaced") {

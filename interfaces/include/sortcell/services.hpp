@@ -2,11 +2,10 @@
 // live in public support libraries (core/kinematics, core/scene).
 #pragma once
 
+#include <Eigen/Geometry>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "sortcell/result.hpp"
 #include "sortcell/types.hpp"
@@ -30,8 +29,12 @@ struct WorldObject {
   std::string name, colour, size_class, model;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // model frame in the robot frame
   double scale = 1.0;
+  // The centre of the model's box in the model frame, unscaled (a mesh's origin can lie
+  // centimetres from its middle): what the gripper closes around.
+  Eigen::Vector3d box_centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d centre() const { return pose * (scale * box_centre); }
   enum class Where { Table, Held, Destination } where = Where::Table;
-  std::string location;  // Destination: slot location word
+  std::string location;                                           // Destination: slot location word
   Eigen::Isometry3d picked_from = Eigen::Isometry3d::Identity();  // where it was when grasped
 };
 
