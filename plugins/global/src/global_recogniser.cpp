@@ -3,6 +3,7 @@
 // global shape); the pose starts from that view (box centre behind the visible side,
 // rotation in the table frame) and is fitted to the cluster by ICP; a fit that puts
 // matter where the camera sees free space is rejected as unknown.
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -353,11 +354,13 @@ class GlobalRecogniser final : public Recogniser {
     pose.translation() = m.from_frame(f, table) - pose.linear() * (s * model.box_centre);
 
     const bool refine = icp_mode_ == "all" || (icp_mode_ == "asymmetric" && !model.symmetric);
+    double inliers = 1.0, violated = 0.0;
     if (refine) {
       // A nearly flat view (a banana from above) looks the same turned half a turn
       // about the vertical, but puts the box centre on the wrong side: try both, and
-      // the model's other near views, and keep the best fit after ICP. "Symmetric"
-      // models get the same: a carambola on its side is not symmetric about the vertical.
+      // the model resting on the table both ways, and keep the best fit after ICP.
+      // "Symmetric" models get the same: a carambola on its side is not symmetric
+      // about the vertical.
       std::vector<Eigen::Isometry3d> starts{pose};
       {
         const Eigen::Vector3d centre = pose * (s * model.box_centre);
@@ -365,45 +368,61 @@ class GlobalRecogniser final : public Recogniser {
         turned.linear() = Eigen::AngleAxisd(kPi, table.up.normalized()).toRotationMatrix();
         turned.translation() = centre - turned.linear() * centre;
         starts.push_back(turned * pose);
-        for (const Match& alt : c.alternatives) {
-          if (starts.size() >= 4) break;
-          if (alt.view->model != v.model) continue;
+        auto add = [&](const Eigen::Matrix3d& R_frame_model) {
           Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-          p.linear() = m.axes * alt.view->R_frame_model;
+          p.linear() = m.axes * R_frame_model;
           const bool seen = std::any_of(starts.begin(), starts.end(), [&](const auto& q) {
             return Eigen::AngleAxisd(q.linear().transpose() * p.linear()).angle() < 0.35;
           });
-          if (seen) continue;
+          if (seen) return;
           p.translation() = centre - p.linear() * (s * model.box_centre);
           starts.push_back(p);
-        }
+        };
+        // The model as it rests (its z up, as it was modelled on a table), its long side
+        // along the cluster's: the views sample the yaw only coarsely. (Trying the
+        // model's other near views instead was slower and found less: docs/recognition.md.)
+        const double yaw = principal_yaw(cloud, c.indices, m, table) -
+                           (model.extents.y() > model.extents.x() ? kPi / 2 : 0.0);
+        for (double turn : {0.0, kPi})
+          add(Eigen::AngleAxisd(yaw + turn, Eigen::Vector3d::UnitZ()).toRotationMatrix());
       }
       // Screen the starts with a short ICP on few points, then refine the best fully.
       // A start's cost is the truncated mean distance of the cluster to the model plus
       // the model's free-space violation, each contradicted model point counted like
       // an outlier: a banana the wrong way round can fit its visible points about as
       // well, but puts matter where the camera sees the table.
-      IcpResult best;
-      if (starts.size() > 1) {
-        double best_cost = std::numeric_limits<double>::infinity();
-        for (const auto& start : starts) {
-          IcpResult r;
-          const Eigen::Isometry3d screened =
-              refine_pose(cloud, c.indices, v.model, start, s, icp_points_ / 2, 5, r);
-          const double cost =
-              r.cost + icp_.max_distance * free_space_violation(frame, table, v.model, screened, s);
-          if (cost < best_cost) best_cost = cost, pose = screened;
-        }
+      std::vector<std::pair<double, Eigen::Isometry3d>> ranked;  // screened cost, pose
+      for (const auto& start : starts) {
+        IcpResult r;
+        const Eigen::Isometry3d screened =
+            refine_pose(cloud, c.indices, v.model, start, s, icp_points_ / 2, 5, r);
+        ranked.emplace_back(
+            r.cost + icp_.max_distance * free_space_violation(frame, table, v.model, screened, s),
+            screened);
       }
-      pose = refine_pose(cloud, c.indices, v.model, pose, s, icp_points_, icp_.iterations, best);
-      // Verification: the model must explain most of the cluster once aligned.
-      o.extra["icp_inliers"] = std::to_string(best.inlier_fraction);
-      if (best.inlier_fraction < icp_min_inliers_) return unknown();
+      std::stable_sort(ranked.begin(), ranked.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
+      // Verification: the model must explain most of the cluster once aligned, and the
+      // camera must not see through it. The best screened start is refined; when its fit
+      // fails either check, the next (the short screening fit can rank a wrong way
+      // round first), and when all fail, the best one's failure is reported.
+      for (std::size_t k = 0; k < ranked.size(); ++k) {
+        IcpResult r;
+        const Eigen::Isometry3d refined = refine_pose(cloud, c.indices, v.model, ranked[k].second,
+                                                      s, icp_points_, icp_.iterations, r);
+        const double violation = free_space_violation(frame, table, v.model, refined, s);
+        log().debug("start {} of {} (screened {:.4f}): inliers {:.3f}, free-space violation {:.3f}",
+                    k + 1, ranked.size(), ranked[k].first, r.inlier_fraction, violation);
+        if (k == 0 || passes(r.inlier_fraction, violation))
+          pose = refined, inliers = r.inlier_fraction, violated = violation;
+        if (passes(inliers, violated)) break;
+      }
+      o.extra["icp_inliers"] = std::to_string(inliers);
+    } else {
+      violated = free_space_violation(frame, table, v.model, pose, s);
     }
-
-    const double violated = free_space_violation(frame, table, v.model, pose, s);
     o.extra["free_space_violation"] = std::to_string(violated);
-    if (max_free_space_violation_ > 0 && violated > max_free_space_violation_) return unknown();
+    if (!passes(inliers, violated)) return unknown();
 
     o.category = model.category;
     o.name = model.name;
@@ -416,6 +435,31 @@ class GlobalRecogniser final : public Recogniser {
     o.confidence = std::clamp(1.0 - c.match.distance / max_distance_, 0.0, 1.0);
     o.extra["match_distance"] = std::to_string(c.match.distance);
     return o;
+  }
+
+  // The direction (in the measurement's lateral-depth plane) of the cluster's longest
+  // horizontal spread, as an angle from the lateral axis.
+  static double principal_yaw(const Cloud& cloud, const pp::Indices& indices, const Measurement& m,
+                              const TableFrame& table) {
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    std::vector<Eigen::Vector2d> xy;
+    xy.reserve(indices.size());
+    for (int i : indices) {
+      xy.push_back(m.to_frame(cloud[i].getVector3fMap().cast<double>(), table).head<2>());
+      mean += xy.back();
+    }
+    if (xy.empty()) return 0.0;
+    mean /= static_cast<double>(xy.size());
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    for (const auto& q : xy) cov += (q - mean) * (q - mean).transpose();
+    const Eigen::Vector2d major =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvectors().col(1);
+    return std::atan2(major.y(), major.x());
+  }
+
+  bool passes(double icp_inliers, double free_space_violation) const {
+    return icp_inliers >= icp_min_inliers_ &&
+           !(max_free_space_violation_ > 0 && free_space_violation > max_free_space_violation_);
   }
 
   // The fraction of the fitted model's points (at pose, scale s) behind which the
