@@ -7,7 +7,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config git
-  libpcl-dev libeigen3-dev libboost-dev libboost-filesystem-dev
+  libpcl-dev libeigen3-dev libnanoflann-dev libboost-dev libboost-filesystem-dev
   libyaml-cpp-dev libspdlog-dev libfmt-dev doctest-dev libcli11-dev
   libpugixml-dev nlohmann-json3-dev libpng-dev
   liborocos-kdl-dev liburdfdom-dev liburdfdom-headers-dev

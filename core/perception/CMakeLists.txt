@@ -11,7 +11,7 @@ target_include_directories(sortcell_perception PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(sortcell_perception
   PUBLIC sortcell::interfaces
-  PRIVATE pcl_filters pcl_search pcl_segmentation pcl_kdtree lz4)
+  PRIVATE pcl_filters pcl_search pcl_segmentation pcl_kdtree nanoflann::nanoflann)
 set_target_properties(sortcell_perception PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 sortcell_target_defaults(sortcell_perception)

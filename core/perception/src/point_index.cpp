@@ -1,15 +1,27 @@
 #include "sortcell/perception/point_index.hpp"
 
 #include <cmath>
-#include <flann/flann.hpp>
 #include <limits>
+#include <nanoflann.hpp>
 
 namespace sortcell::perception {
 
 struct PointIndex::Impl {
-  std::vector<float> xyz;        // the finite points, packed for FLANN
-  std::vector<int> cloud_index;  // xyz's k-th point is the cloud's cloud_index[k]
-  std::unique_ptr<flann::Index<flann::L2_Simple<float>>> tree;
+  // nanoflann's view of the packed points.
+  struct Points {
+    std::vector<float> xyz;  // the finite points
+    std::size_t kdtree_get_point_count() const { return xyz.size() / 3; }
+    float kdtree_get_pt(std::size_t i, std::size_t d) const { return xyz[3 * i + d]; }
+    template <class Box>
+    bool kdtree_get_bbox(Box&) const {
+      return false;
+    }
+  };
+  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Points>,
+                                                   Points, 3, std::uint32_t>;
+  Points points;
+  std::vector<int> cloud_index;  // the k-th packed point is the cloud's cloud_index[k]
+  std::unique_ptr<Tree> tree;
 };
 
 PointIndex::PointIndex() : impl_(std::make_unique<Impl>()) {}
@@ -20,18 +32,16 @@ PointIndex& PointIndex::operator=(PointIndex&&) noexcept = default;
 
 void PointIndex::build(const Cloud& cloud) {
   Impl& m = *impl_;
-  m.xyz.clear(), m.cloud_index.clear(), m.tree.reset();
+  m.tree.reset();
+  m.points.xyz.clear(), m.cloud_index.clear();
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const auto& p = cloud[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
-    m.xyz.insert(m.xyz.end(), {p.x, p.y, p.z});
+    m.points.xyz.insert(m.points.xyz.end(), {p.x, p.y, p.z});
     m.cloud_index.push_back(static_cast<int>(i));
   }
   if (m.cloud_index.empty()) return;
-  flann::Matrix<float> data(m.xyz.data(), m.cloud_index.size(), 3);
-  m.tree = std::make_unique<flann::Index<flann::L2_Simple<float>>>(
-      data, flann::KDTreeSingleIndexParams(10));
-  m.tree->buildIndex();
+  m.tree = std::make_unique<Impl::Tree>(3, m.points, nanoflann::KDTreeSingleIndexAdaptorParams(10));
 }
 
 bool PointIndex::empty() const { return !impl_->tree; }
@@ -41,15 +51,15 @@ void PointIndex::nearest(std::vector<float>& queries, std::vector<int>& index,
   const std::size_t n = queries.size() / 3;
   index.assign(n, -1);
   d2.assign(n, std::numeric_limits<float>::max());
-  if (!impl_->tree || n == 0) return;
-  flann::Matrix<float> q(queries.data(), n, 3);
-  flann::Matrix<int> i(index.data(), n, 1);
-  flann::Matrix<float> d(d2.data(), n, 1);
-  flann::SearchParams params(flann::FLANN_CHECKS_UNLIMITED, 0.0f, false);
-  params.cores = 1;
-  impl_->tree->knnSearch(q, i, d, 1, params);
-  for (int& k : index)
-    if (k >= 0) k = impl_->cloud_index[static_cast<std::size_t>(k)];
+  if (!impl_->tree) return;
+  for (std::size_t k = 0; k < n; ++k) {
+    std::uint32_t nearest = 0;
+    float distance = 0;
+    if (impl_->tree->knnSearch(&queries[3 * k], 1, &nearest, &distance) == 1) {
+      index[k] = impl_->cloud_index[nearest];
+      d2[k] = distance;
+    }
+  }
 }
 
 }  // namespace sortcell::perception

@@ -1,6 +1,7 @@
-// Exact nearest neighbours of many points in one call: a single k-d tree (FLANN)
-// searched on one thread. pcl::KdTreeFLANN enters an OpenMP region for every single
-// query, which was most of an ICP's time on clusters of a few hundred points.
+// Exact nearest neighbours of many points in one call: one nanoflann k-d tree searched
+// on one thread. pcl::KdTreeFLANN enters an OpenMP region for every single query, which
+// was most of an ICP's time on clusters of a few hundred points; FLANN's own single
+// tree searched in batches cost 20 % more of the pose stage than nanoflann.
 #pragma once
 
 #include <memory>
