@@ -540,7 +540,9 @@ def commit():
     try:
         sha = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"],
                              capture_output=True, text=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"],
+        # The bench's own outputs (the report and its pictures) do not count.
+        dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no",
+                                "--", ".", ":!docs/benchmarks.md", ":!docs/benchmarks"],
                                capture_output=True, text=True).stdout.strip()
         return sha + (" (with uncommitted changes in the working tree)" if dirty else "")
     except OSError:

@@ -194,7 +194,7 @@ TEST_CASE("a fruit inside the front destination's box is explained and left; the
   INFO(report.to_json());
   const auto lines = robot_lines(report);
   const bool explained = std::any_of(lines.begin(), lines.end(), [](const std::string& l) {
-    return l.find("lies within the front destination's walls") != std::string::npos;
+    return l.find("of the front destination's walls") != std::string::npos;
   });
   CHECK(explained);
   CHECK(placement(report).at("apple/red").at("left") == 1);

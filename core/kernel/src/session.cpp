@@ -141,7 +141,8 @@ struct Session::Impl {
   std::shared_ptr<LanguageBackend> backend;
   std::shared_ptr<JointBus> bus;
   program::IntentionOptions intention_options;
-  program::Executor::Options execution;  // safe motion: the arm, the cell and cell.limits
+  program::Executor::Options execution;      // safe motion: the arm, the cell and cell.limits
+  std::vector<Eigen::Vector3d> cannot_sort;  // where objects lie that were explained as such
   int round = 0;
   int failed_rounds = 0;                     // rounds in a row in which no pick succeeded
   std::deque<Utterance> heard_while_moving;  // turns for the next prompt
@@ -231,13 +232,30 @@ struct Session::Impl {
     return v;
   }
 
+  static const SceneObject* find_object(const SemanticMap& map, int id) {
+    for (const auto& o : map.objects)
+      if (o.id == id) return &o;
+    return nullptr;
+  }
+
+  // An object already explained as one the arm cannot sort (ids change between
+  // perceptions: known by where it lies, within 2 cm).
+  bool known_unsortable(const SemanticMap& map, int id) const {
+    const SceneObject* o = find_object(map, id);
+    return o && std::any_of(cannot_sort.begin(), cannot_sort.end(), [&](const auto& p) {
+             return (p - o->pose.translation()).norm() < 0.02;
+           });
+  }
+
   // Programs and runs one round for the covered objects. false: the round could not run.
   bool execute(const std::vector<Coverage>& coverage, const SemanticMap& map) {
     ++round;
-    // Each object on its own first: one that cannot be sorted is explained and left
-    // on the table, a rule left with nothing is forgotten (it could never run).
+    // A rule whose destination cannot be reached is explained and forgotten (it could
+    // never run); an object that cannot be sorted is explained once and left on the table.
     auto runnable = program::runnable(coverage, map, cell.geometry(), *cell.kinematics(),
                                       intention_options, execution.limits);
+    for (int id : runnable.left_out)
+      if (const SceneObject* o = find_object(map, id)) cannot_sort.push_back(o->pose.translation());
     for (const auto& reason : runnable.reasons) say(fill(words("unreachable"), "reason", reason));
     for (int id : runnable.dropped_rules)
       if (auto s = matcher->forget(id); !s) spdlog::warn("{}", s.message());
@@ -348,6 +366,8 @@ struct Session::Impl {
       // Automatic operation: rules already in the rule base sort what they cover.
       auto all = matcher->match_all(*map, language);
       if (!all) return all.error();
+      for (auto& c : all->coverage)  // explained already: no rule's to sort any more
+        std::erase_if(c.object_ids, [&](int id) { return known_unsortable(*map, id); });
       const bool covers = std::any_of(all->coverage.begin(), all->coverage.end(),
                                       [](const Coverage& c) { return !c.object_ids.empty(); });
       if (covers) {

@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 
 #include "sortcell/kinematics/arm.hpp"
 
 namespace sortcell::program {
 namespace {
+
+constexpr double kDestinationMargin = 0.01;  // m: the least room beside a destination's walls
 
 std::string at(const Eigen::Vector3d& p) {
   char buf[96];
@@ -222,16 +225,19 @@ Result<Intention> interpret(const std::vector<Coverage>& coverage, const Semanti
       t.place_above = t.place + Eigen::Vector3d(0, 0, options.approach_distance);
 
       const double travel = std::max({intention.safe_height, t.approach.z(), t.place_above.z()});
-      // The tool comes straight down to the grasp: not through a destination's walls.
+      // The tool comes straight down to the grasp: not through a destination's walls,
+      // nor so close that the arm's real path (which the motion check samples) grazes them.
       for (double z = t.grasp.z(); z < travel; z += 0.01) {
-        if (const DestinationSlot* slot =
-                destination_containing(cell, limits, {t.grasp.x(), t.grasp.y(), z})) {
-          char buf[160];
-          std::snprintf(buf, sizeof buf, "%.2f m square around %s", limits.destination_size,
-                        at(slot->position).c_str());
-          return make_error("the " + label + " at " + at(c) + " lies within the " + slot->location +
-                            " destination's walls (" + buf +
-                            ", cell.limits): the gripper cannot reach down to it");
+        if (const DestinationSlot* slot = destination_containing(
+                cell, limits, {t.grasp.x(), t.grasp.y(), z}, kDestinationMargin)) {
+          char buf[200];
+          std::snprintf(buf, sizeof buf,
+                        " destination's walls (a %.2f m square around %s, cell.limits): the "
+                        "gripper cannot reach down to it",
+                        limits.destination_size, at(slot->position).c_str());
+          return make_error("the " + label + " at " + at(c) + " is within " +
+                            std::to_string(static_cast<int>(kDestinationMargin * 100)) +
+                            " cm of the " + slot->location + buf);
         }
       }
       for (const auto& [point, yaw_at] :
@@ -257,27 +263,41 @@ Result<Intention> interpret(const std::vector<Coverage>& coverage, const Semanti
 Runnable runnable(const std::vector<Coverage>& coverage, const SemanticMap& map,
                   const CellGeometry& cell, const Kinematics& arm, const IntentionOptions& options,
                   const MotionLimits& limits) {
+  // The destination on its own, with a small probe object at the table's centre: a
+  // failure then is the destination's (the rule could never run), not an object's.
+  SemanticMap probed = map;
+  SceneObject probe;
+  probe.id = std::numeric_limits<int>::min();
+  probe.pose.translation() = 0.5 * (cell.table_min + cell.table_max) + Eigen::Vector3d(0, 0, 0.02);
+  probe.extents = Eigen::Vector3d::Constant(0.04);
+  probed.objects.push_back(probe);
+
   Runnable out;
+  auto note = [&](const std::string& reason) {
+    if (std::find(out.reasons.begin(), out.reasons.end(), reason) == out.reasons.end())
+      out.reasons.push_back(reason);
+  };
   for (const auto& c : coverage) {
     if (c.object_ids.empty()) continue;
     Coverage kept = c;
+    kept.object_ids = {probe.id};
+    if (auto destination = interpret({kept}, probed, cell, arm, options, limits); !destination) {
+      note(destination.message());
+      out.dropped_rules.push_back(c.rule.id);
+      continue;
+    }
     kept.object_ids.clear();
     for (int id : c.object_ids) {
       Coverage one = c;
       one.object_ids = {id};
-      auto alone = interpret({one}, map, cell, arm, options, limits);
-      if (alone) {
+      if (auto alone = interpret({one}, map, cell, arm, options, limits); alone) {
         kept.object_ids.push_back(id);
-      } else if (std::find(out.reasons.begin(), out.reasons.end(), alone.message()) ==
-                 out.reasons.end()) {
-        out.reasons.push_back(alone.message());  // a destination out of reach: once per rule
+      } else {
+        out.left_out.push_back(id);
+        note(alone.message());
       }
     }
-    if (kept.object_ids.empty()) {
-      out.dropped_rules.push_back(c.rule.id);
-    } else {
-      out.coverage.push_back(std::move(kept));
-    }
+    if (!kept.object_ids.empty()) out.coverage.push_back(std::move(kept));
   }
   return out;
 }

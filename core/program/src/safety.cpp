@@ -344,8 +344,8 @@ Result<MotionLimits> read_cell_limits(const YAML::Node& root, const std::string&
 }
 
 const DestinationSlot* destination_containing(const CellGeometry& cell, const MotionLimits& limits,
-                                              const Eigen::Vector3d& p) {
-  const double half = 0.5 * limits.destination_size;
+                                              const Eigen::Vector3d& p, double margin) {
+  const double half = 0.5 * limits.destination_size + margin;
   for (const auto& slot : cell.slots) {
     const Eigen::Vector3d& c = slot.position;
     if (std::abs(p.x() - c.x()) < half && std::abs(p.y() - c.y()) < half &&

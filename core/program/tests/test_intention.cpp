@@ -117,9 +117,14 @@ TEST_CASE("a fruit inside a destination's box is left out, said why, and the res
   auto in = interpret({covering({1}, map.objects[3])}, map, g, arm());
   REQUIRE_FALSE(in.ok());
   CHECK(in.message() ==
-        "the red apple at (0.80, 0.09, 0.04) lies within the front destination's walls (0.30 m "
-        "square around (0.95, 0.00, 0.00), cell.limits): the gripper cannot reach down to it");
-  // Beside the box (|y| > 0.15), and with a smaller box, the same spot is fine.
+        "the red apple at (0.80, 0.09, 0.04) is within 1 cm of the front destination's walls (a "
+        "0.30 m square around (0.95, 0.00, 0.00), cell.limits): the gripper cannot reach down to "
+        "it");
+  // 5 mm outside the box is still too close (the arm's path is not a perfect line).
+  map.objects[0].pose.translation().x() = 0.795;
+  CHECK_FALSE(interpret({covering({1}, map.objects[3])}, map, g, arm()).ok());
+  map.objects[0].pose.translation().x() = 0.80;
+  // Beside the box (|y| > 0.16), and with a smaller box, the same spot is fine.
   CHECK(interpret({covering({3}, map.objects[3])}, map, g, arm()).ok());
   program::MotionLimits small;
   small.destination_size = 0.2;
@@ -128,19 +133,23 @@ TEST_CASE("a fruit inside a destination's box is left out, said why, and the res
   auto run = program::runnable({covering({1, 2, 3}, map.objects[3])}, map, g, arm());
   REQUIRE(run.coverage.size() == 1);
   CHECK(run.coverage[0].object_ids == std::vector<int>{2, 3});
+  CHECK(run.left_out == std::vector<int>{1});
   REQUIRE(run.reasons.size() == 1);
   CHECK(run.reasons[0].find("the red apple at (0.80, 0.09, 0.04)") == 0);
   CHECK(run.dropped_rules.empty());
 
-  // A rule whose only object cannot be sorted is dropped; a far destination is said once.
+  // A rule whose only object cannot be sorted stays; one whose destination cannot be
+  // reached is dropped, said once, and its objects are not blamed.
   auto none = program::runnable({covering({1}, map.objects[3])}, map, g, arm());
   CHECK(none.coverage.empty());
-  CHECK(none.dropped_rules == std::vector<int>{1});
+  CHECK(none.left_out == std::vector<int>{1});
+  CHECK(none.dropped_rules.empty());
   map.objects[3].pose.translation() = Eigen::Vector3d(1.60, 0.60, 0.10);
   auto far = program::runnable({covering({2, 3}, map.objects[3])}, map, g, arm());
   CHECK(far.reasons ==
         std::vector<std::string>{"the left basket at (1.60, 0.60, 0.10) is out of reach"});
   CHECK(far.dropped_rules == std::vector<int>{1});
+  CHECK(far.left_out.empty());
 }
 
 TEST_CASE("a destination without a pose in the map stands in its cell slot") {

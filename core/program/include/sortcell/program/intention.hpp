@@ -44,7 +44,8 @@ Result<Intention> interpret(const std::vector<Coverage>& coverage, const Semanti
 // own is left out, so one fruit at an awkward spot does not hold up the others.
 struct Runnable {
   std::vector<Coverage> coverage;    // the rules with the objects that can be sorted
-  std::vector<std::string> reasons;  // why the others cannot, each said once
+  std::vector<int> left_out;          // ids of the objects that cannot
+  std::vector<std::string> reasons;  // why, each said once
   std::vector<int> dropped_rules;    // ids of rules left with nothing to sort
 };
 Runnable runnable(const std::vector<Coverage>& coverage, const SemanticMap& map,

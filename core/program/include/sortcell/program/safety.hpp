@@ -54,9 +54,10 @@ std::vector<Violation> check_motion(const ExecutionMatrix& matrix, const Kinemat
                                     std::size_t max_violations = 10);
 
 // The slot whose destination box (`destination_size` square, from the slot's z up to
-// `destination_height`) holds `p`, or none. Every slot counts, with a container or not.
+// `destination_height`), grown sideways by `margin`, holds `p`, or none. Every slot
+// counts, with a container or not.
 const DestinationSlot* destination_containing(const CellGeometry& cell, const MotionLimits& limits,
-                                              const Eigen::Vector3d& p);
+                                              const Eigen::Vector3d& p, double margin = 0.0);
 
 // "row 12 (line 7, MOVEL P3)": how messages name a row (0-based `index`).
 std::string row_name(std::size_t index, const MatrixRow& row);
