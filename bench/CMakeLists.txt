@@ -5,9 +5,10 @@ target_link_libraries(sortcell-bench-recognition PRIVATE sortcell_kernel sortcel
 sortcell_target_defaults(sortcell-bench-recognition)
 
 # The PCL tutorial's correspondence grouping (uniform sampling + SHOT352 + geometric
-# consistency) as a peer: it links PCL and the scene library only.
+# consistency) as a peer: it links PCL, the scene library, and perception for the same
+# work-area crop sortcell's recognisers make.
 add_executable(sortcell-bench-pcl-baseline pcl_baseline.cpp)
-target_link_libraries(sortcell-bench-pcl-baseline PRIVATE sortcell_scene CLI11::CLI11
+target_link_libraries(sortcell-bench-pcl-baseline PRIVATE sortcell_scene sortcell_perception CLI11::CLI11
                       nlohmann_json::nlohmann_json ${PCL_LIBRARIES})
 target_include_directories(sortcell-bench-pcl-baseline SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 sortcell_target_defaults(sortcell-bench-pcl-baseline)

@@ -25,6 +25,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "sortcell/perception/preprocess.hpp"
 #include "sortcell/scene/camera_io.hpp"
 #include "sortcell/scene/cloud_io.hpp"
 #include "sortcell/scene/model_library.hpp"
@@ -135,15 +136,10 @@ int main(int argc, char** argv) {
   // Cropped: the scene in the robot frame, so the poses found are robot-frame poses.
   Eigen::Isometry3d T_robot_scene = camera.T_robot_camera;
   if (!box.empty()) {
-    const Eigen::Isometry3f T = camera.T_robot_camera.cast<float>();
-    auto cropped = std::make_shared<pcl::PointCloud<Point>>();
-    for (auto q : *scene) {
-      q.getVector3fMap() = T * q.getVector3fMap();
-      if (q.x >= box[0] && q.y >= box[1] && q.z >= box[2] && q.x <= box[3] && q.y <= box[4] &&
-          q.z <= box[5])
-        cropped->push_back(q);
-    }
-    scene = cropped;
+    namespace pp = sortcell::perception;
+    const pp::WorkArea area{{box[0], box[1], box[2]}, {box[3], box[4], box[5]}};
+    const auto robot = pp::to_robot_frame(*scene, camera.T_robot_camera);
+    scene = pp::extract(*robot, pp::crop(*robot, area));
     T_robot_scene.setIdentity();
   }
   stages.emplace_back("preprocess", ms_since(t));

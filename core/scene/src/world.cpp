@@ -144,6 +144,18 @@ void emit_pose(YAML::Emitter& out, const Eigen::Isometry3d& pose) {
       << num(q.y()) << num(q.z()) << num(q.w()) << YAML::EndSeq;
 }
 
+void emit_point(YAML::Emitter& out, const Eigen::Vector3d& p) {
+  out << YAML::Flow << YAML::BeginSeq << num(p.x()) << num(p.y()) << num(p.z()) << YAML::EndSeq;
+}
+
+Result<Eigen::Vector3d> read_point(const std::string& file, const YAML::Node& node,
+                                   const std::string& key) {
+  auto v = detail::get_numbers(file, node, key);
+  if (!v) return v.error();
+  if (v->size() != 3) return make_error(diag(file, node, "expected [x, y, z]"));
+  return Eigen::Vector3d((*v)[0], (*v)[1], (*v)[2]);
+}
+
 Result<Eigen::Isometry3d> read_pose(const std::string& file, const YAML::Node& node) {
   auto v = detail::get_numbers(file, node, "pose");
   if (!v) return v.error();
@@ -346,14 +358,13 @@ Status SimWorld::load() {
     WorldDestination out;
     auto name = detail::get_string(file, d["name"], "name");
     auto location = detail::get_string(file, d["location"], "location");
-    auto position = detail::get_numbers(file, d["position"], "position");
+    auto position = read_point(file, d["position"], "position");
     if (!name) return name.error();
     if (!location) return location.error();
     if (!position) return position.error();
-    if (position->size() != 3) return make_error(diag(file, d["position"], "expected [x, y, z]"));
     out.name = *name;
     out.location = *location;
-    out.position = Eigen::Vector3d((*position)[0], (*position)[1], (*position)[2]);
+    out.position = *position;
     destinations.push_back(std::move(out));
   }
   int held_count = 0;
@@ -389,10 +400,9 @@ Status SimWorld::load() {
     if (!pose) return pose.error();
     out.pose = *pose;
     if (o["box_centre"]) {  // absent in state saved before it was kept: the origin
-      auto c = detail::get_numbers(file, o["box_centre"], "box_centre");
+      auto c = read_point(file, o["box_centre"], "box_centre");
       if (!c) return c.error();
-      if (c->size() != 3) return make_error(diag(file, o["box_centre"], "expected [x, y, z]"));
-      out.box_centre = Eigen::Vector3d((*c)[0], (*c)[1], (*c)[2]);
+      out.box_centre = *c;
     }
     auto picked = read_pose(file, o["picked_from"]);
     if (!picked) return picked.error();
@@ -421,9 +431,9 @@ Status SimWorld::save() const {
   out << YAML::Key << "destinations" << YAML::Value << YAML::BeginSeq;
   for (const auto& d : destinations_) {
     out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << d.name << YAML::Key
-        << "location" << YAML::Value << d.location << YAML::Key << "position" << YAML::Value
-        << YAML::Flow << YAML::BeginSeq << num(d.position.x()) << num(d.position.y())
-        << num(d.position.z()) << YAML::EndSeq << YAML::EndMap;
+        << "location" << YAML::Value << d.location << YAML::Key << "position" << YAML::Value;
+    emit_point(out, d.position);
+    out << YAML::EndMap;
   }
   out << YAML::EndSeq;
   out << YAML::Key << "objects" << YAML::Value << YAML::BeginSeq;
@@ -435,8 +445,8 @@ Status SimWorld::save() const {
     out << YAML::Key << "size" << YAML::Value << o.size_class;
     out << YAML::Key << "model" << YAML::Value << o.model;
     out << YAML::Key << "scale" << YAML::Value << num(o.scale);
-    out << YAML::Key << "box_centre" << YAML::Value << YAML::Flow << YAML::BeginSeq
-        << num(o.box_centre.x()) << num(o.box_centre.y()) << num(o.box_centre.z()) << YAML::EndSeq;
+    out << YAML::Key << "box_centre" << YAML::Value;
+    emit_point(out, o.box_centre);
     out << YAML::Key << "where" << YAML::Value << where_name(o.where);
     out << YAML::Key << "location" << YAML::Value << o.location;
     out << YAML::Key << "pose" << YAML::Value;

@@ -40,13 +40,14 @@ Result<Intention> interpret(const std::vector<Coverage>& coverage, const Semanti
                             const CellGeometry& cell, const Kinematics& arm,
                             const IntentionOptions& options = {}, const MotionLimits& limits = {});
 
-// What of `coverage` can run: each covered object that interpret() refuses on its
-// own is left out, so one fruit at an awkward spot does not hold up the others.
+// What of `coverage` can run: a rule whose destination cannot be reached is dropped,
+// and each covered object that interpret() refuses on its own is left out, so one
+// fruit at an awkward spot does not hold up the others (its rule stays).
 struct Runnable {
   std::vector<Coverage> coverage;    // the rules with the objects that can be sorted
-  std::vector<int> left_out;          // ids of the objects that cannot
-  std::vector<std::string> reasons;  // why, each said once
-  std::vector<int> dropped_rules;    // ids of rules left with nothing to sort
+  std::vector<int> left_out;         // ids of the objects that cannot
+  std::vector<std::string> reasons;  // why (destinations and objects), each said once
+  std::vector<int> dropped_rules;    // ids of rules whose destination cannot be reached
 };
 Runnable runnable(const std::vector<Coverage>& coverage, const SemanticMap& map,
                   const CellGeometry& cell, const Kinematics& arm,
