@@ -1,15 +1,16 @@
 #include "features.hpp"
 
-#include <cmath>
-#include <limits>
-#include <map>
-#include <tuple>
-
+#include <pcl/console/print.h>
 #include <pcl/features/fpfh_omp.h>
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/features/shot_omp.h>
 #include <pcl/keypoints/iss_3d.h>
 #include <pcl/search/kdtree.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <tuple>
 
 namespace sortcell::localfeatures::detail {
 
@@ -73,7 +74,8 @@ pcl::Indices detect_keypoints(const Cloud& cloud, const Normals& /*normals*/,
                               const std::vector<pcl::Indices>& regions, const Options& options) {
   pcl::Indices keypoints;
   if (options.keypoints == KeypointMethod::Uniform) {
-    for (const auto& region : regions) add_uniform(cloud, region, options.keypoint_spacing, keypoints);
+    for (const auto& region : regions)
+      add_uniform(cloud, region, options.keypoint_spacing, keypoints);
     return keypoints;
   }
   std::vector<int> region_of(cloud.size(), -1);
@@ -168,8 +170,14 @@ Descriptors describe(const Cloud& cloud, const Normals& normals, pcl::Indices& k
   const int dimension = descriptor_dimension(options.descriptor);
   if (options.descriptor == DescriptorKind::ColorShot) {
     pcl::SHOTColorEstimationOMP<pcl::PointXYZRGBA, pcl::Normal, pcl::SHOT1344> shot;
-    return compute<decltype(shot), pcl::SHOT1344>(shot, cloud, normals, keypoints, options,
-                                                  dimension);
+    // SHOT warns of every keypoint with a NaN normal in its support (depth edges): it
+    // skips those normals, so the warnings say nothing the caller can act on.
+    const auto level = pcl::console::getVerbosityLevel();
+    pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
+    Descriptors d =
+        compute<decltype(shot), pcl::SHOT1344>(shot, cloud, normals, keypoints, options, dimension);
+    pcl::console::setVerbosityLevel(level);
+    return d;
   }
   pcl::FPFHEstimationOMP<pcl::PointXYZRGBA, pcl::Normal, pcl::FPFHSignature33> fpfh;
   return compute<decltype(fpfh), pcl::FPFHSignature33>(fpfh, cloud, normals, keypoints, options,

@@ -30,36 +30,56 @@ struct BoolParam {
 
 const std::vector<DoubleParam>& double_params() {
   static const std::vector<DoubleParam> table = {
-      {"crop_below", &Options::crop_below, 0.0, 0.5, "work area starts this far under the table top (m)"},
-      {"crop_above", &Options::crop_above, 0.01, 2.0, "work area ends this far over the table top (m)"},
+      {"crop_below", &Options::crop_below, 0.0, 0.5,
+       "work area starts this far under the table top (m)"},
+      {"crop_above", &Options::crop_above, 0.01, 2.0,
+       "work area ends this far over the table top (m)"},
       {"plane_distance", &Options::plane_distance, 0.001, 0.05, "table plane inlier distance (m)"},
-      {"plane_max_tilt_deg", &Options::plane_max_tilt_deg, 0.0, 90.0, "table plane tilt from robot z; 0 = any plane"},
-      {"min_height", &Options::min_height, 0.0, 0.1, "points lower than this over the table are table (m)"},
+      {"plane_max_tilt_deg", &Options::plane_max_tilt_deg, 0.0, 90.0,
+       "table plane tilt from robot z; 0 = any plane"},
+      {"min_height", &Options::min_height, 0.0, 0.1,
+       "points lower than this over the table are table (m)"},
       {"voxel", &Options::voxel, 0.001, 0.05, "voxel grid leaf of scene and models (m)"},
-      {"outlier_stddev", &Options::outlier_stddev, 0.1, 10.0, "statistical outlier removal: standard deviations"},
-      {"cluster_tolerance", &Options::cluster_tolerance, 0.0, 0.1, "largest gap inside one object (m); 0 = no clustering"},
+      {"outlier_stddev", &Options::outlier_stddev, 0.1, 10.0,
+       "statistical outlier removal: standard deviations"},
+      {"cluster_tolerance", &Options::cluster_tolerance, 0.0, 0.1,
+       "largest gap inside one object (m); 0 = no clustering"},
       {"normal_radius", &Options::normal_radius, 0.002, 0.1, "normal estimation radius (m)"},
       {"iss_salient_radius", &Options::iss_salient_radius, 0.002, 0.2, "ISS salient radius (m)"},
-      {"iss_nonmax_radius", &Options::iss_nonmax_radius, 0.001, 0.2, "ISS non-maximum suppression radius (m)"},
+      {"iss_nonmax_radius", &Options::iss_nonmax_radius, 0.001, 0.2,
+       "ISS non-maximum suppression radius (m)"},
       {"iss_threshold21", &Options::iss_threshold21, 0.1, 1.0, "ISS eigenvalue ratio 2/1 bound"},
       {"iss_threshold32", &Options::iss_threshold32, 0.1, 1.0, "ISS eigenvalue ratio 3/2 bound"},
       {"keypoint_spacing", &Options::keypoint_spacing, 0.001, 0.1, "grid of uniform keypoints (m)"},
-      {"descriptor_radius", &Options::descriptor_radius, 0.005, 0.2, "descriptor support radius (m)"},
-      {"match_distance", &Options::match_distance, 0.0, 4.0, "largest squared distance of matched (unit) descriptors"},
-      {"ransac_inlier_distance", &Options::ransac_inlier_distance, 0.001, 0.1, "RANSAC inlier distance (m)"},
-      {"edge_similarity", &Options::edge_similarity, 0.0, 1.0, "RANSAC sample pre-rejection: edge length ratio"},
-      {"icp_max_distance", &Options::icp_max_distance, 0.001, 0.1, "ICP correspondence distance (m)"},
+      {"descriptor_radius", &Options::descriptor_radius, 0.005, 0.2,
+       "descriptor support radius (m)"},
+      {"match_distance", &Options::match_distance, 0.0, 4.0,
+       "largest squared distance of matched (unit) descriptors"},
+      {"ransac_inlier_distance", &Options::ransac_inlier_distance, 0.001, 0.1,
+       "RANSAC inlier distance (m)"},
+      {"edge_similarity", &Options::edge_similarity, 0.0, 1.0,
+       "RANSAC sample pre-rejection: edge length ratio"},
+      {"icp_max_distance", &Options::icp_max_distance, 0.001, 0.1,
+       "ICP correspondence distance (m)"},
       {"min_scale", &Options::min_scale, 0.1, 1.0, "smallest measured size relative to the model"},
       {"max_scale", &Options::max_scale, 1.0, 10.0, "largest measured size relative to the model"},
-      {"verify_distance", &Options::verify_distance, 0.001, 0.05, "a scene point supports a model within this (m)"},
-      {"min_support", &Options::min_support, 0.0, 1.0, "fraction of a region the model must explain"},
-      {"min_visible", &Options::min_visible, 0.0, 1.0, "fraction of the model's camera-facing points seen"},
-      {"visible_min_cos", &Options::visible_min_cos, -1.0, 1.0, "a model point faces the camera above this cosine"},
-      {"colour_weight", &Options::colour_weight, 0.0, 1.0, "share of colour agreement in the fitness"},
-      {"colour_tolerance", &Options::colour_tolerance, 0.01, 1.5, "distance of mean chromaticities that scores zero colour agreement"},
-      {"scale_sigma", &Options::scale_sigma, 0.0, 10.0, "size prior: standard deviation of log(scale) when models compete; 0 = none"},
+      {"verify_distance", &Options::verify_distance, 0.001, 0.05,
+       "a scene point supports a model within this (m)"},
+      {"min_support", &Options::min_support, 0.0, 1.0,
+       "fraction of a region the model must explain"},
+      {"min_visible", &Options::min_visible, 0.0, 1.0,
+       "fraction of the model's camera-facing points seen"},
+      {"visible_min_cos", &Options::visible_min_cos, -1.0, 1.0,
+       "a model point faces the camera above this cosine"},
+      {"colour_weight", &Options::colour_weight, 0.0, 1.0,
+       "share of colour agreement in the fitness"},
+      {"colour_tolerance", &Options::colour_tolerance, 0.01, 1.5,
+       "distance of mean chromaticities that scores zero colour agreement"},
+      {"scale_sigma", &Options::scale_sigma, 0.0, 10.0,
+       "size prior: standard deviation of log(scale) when models compete; 0 = none"},
       {"min_fitness", &Options::min_fitness, 0.0, 1.0, "smallest fitness of an accepted object"},
-      {"max_overlap", &Options::max_overlap, 0.0, 1.0, "largest share of a hypothesis' support already claimed"},
+      {"max_overlap", &Options::max_overlap, 0.0, 1.0,
+       "largest share of a hypothesis' support already claimed"},
   };
   return table;
 }
@@ -67,26 +87,41 @@ const std::vector<DoubleParam>& double_params() {
 const std::vector<IntParam>& int_params() {
   static const std::vector<IntParam> table = {
       {"outlier_k", &Options::outlier_k, 0, 100, "statistical outlier removal neighbours; 0 = off"},
-      {"cluster_min_points", &Options::cluster_min_points, 1, 1000000, "smallest region (full-resolution points)"},
-      {"cluster_max_points", &Options::cluster_max_points, 1, 10000000, "largest region (full-resolution points)"},
+      {"cluster_min_points", &Options::cluster_min_points, 1, 1000000,
+       "smallest region (full-resolution points)"},
+      {"cluster_max_points", &Options::cluster_max_points, 1, 10000000,
+       "largest region (full-resolution points)"},
       {"iss_min_neighbours", &Options::iss_min_neighbours, 1, 1000, "ISS minimum neighbours"},
-      {"min_region_keypoints", &Options::min_region_keypoints, 0, 10000, "fewer ISS keypoints in a region: add uniform ones"},
-      {"max_region_keypoints", &Options::max_region_keypoints, 0, 100000, "keypoints described per region; 0 = all"},
+      {"min_region_keypoints", &Options::min_region_keypoints, 0, 10000,
+       "fewer ISS keypoints in a region: add uniform ones"},
+      {"max_region_keypoints", &Options::max_region_keypoints, 0, 100000,
+       "keypoints described per region; 0 = all"},
       {"threads", &Options::threads, 1, 64, "OpenMP threads of normals, ISS and descriptors"},
-      {"match_neighbours", &Options::match_neighbours, 1, 20, "model descriptors tried per scene descriptor"},
-      {"match_checks", &Options::match_checks, 1, 100000, "k-d tree leaves visited per descriptor query"},
-      {"candidate_models", &Options::candidate_models, 0, 1000, "models tried per region, best matched first; 0 = all"},
-      {"ransac_iterations", &Options::ransac_iterations, 1, 1000000, "RANSAC iterations per region and model"},
-      {"min_correspondences", &Options::min_correspondences, 3, 10000, "fewer correspondences: model not tried"},
+      {"match_neighbours", &Options::match_neighbours, 1, 20,
+       "model descriptors tried per scene descriptor"},
+      {"match_checks", &Options::match_checks, 1, 100000,
+       "k-d tree leaves visited per descriptor query"},
+      {"candidate_models", &Options::candidate_models, 0, 1000,
+       "models tried per region, best matched first; 0 = all"},
+      {"ransac_iterations", &Options::ransac_iterations, 1, 1000000,
+       "RANSAC iterations per region and model"},
+      {"min_correspondences", &Options::min_correspondences, 3, 10000,
+       "fewer correspondences: model not tried"},
       {"min_inliers", &Options::min_inliers, 3, 10000, "smallest RANSAC consensus"},
-      {"upright_hypotheses", &Options::upright_hypotheses, 0, 64, "turns of the model standing on the table also tried; 0 = off"},
-      {"hypotheses", &Options::hypotheses, 1, 100, "distinct poses refined and verified per region and model"},
+      {"upright_hypotheses", &Options::upright_hypotheses, 0, 64,
+       "turns of the model standing on the table also tried; 0 = off"},
+      {"hypotheses", &Options::hypotheses, 1, 100,
+       "distinct poses refined and verified per region and model"},
       {"max_instances", &Options::max_instances, 1, 100, "objects looked for in one region"},
       {"icp_iterations", &Options::icp_iterations, 0, 1000, "ICP iterations"},
-      {"min_instance_points", &Options::min_instance_points, 1, 100000, "fewer free voxelled points in a region: no further object"},
-      {"coarse_points", &Options::coarse_points, 0, 100000, "region points of the coarse ICP and score of every hypothesis; 0 = all"},
-      {"coarse_iterations", &Options::coarse_iterations, 0, 1000, "ICP iterations of the coarse pass"},
-      {"refine_best", &Options::refine_best, 1, 100, "best coarse hypotheses refined and verified fully"},
+      {"min_instance_points", &Options::min_instance_points, 1, 100000,
+       "fewer free voxelled points in a region: no further object"},
+      {"coarse_points", &Options::coarse_points, 0, 100000,
+       "region points of the coarse ICP and score of every hypothesis; 0 = all"},
+      {"coarse_iterations", &Options::coarse_iterations, 0, 1000,
+       "ICP iterations of the coarse pass"},
+      {"refine_best", &Options::refine_best, 1, 100,
+       "best coarse hypotheses refined and verified fully"},
   };
   return table;
 }
@@ -118,7 +153,8 @@ ParamSpecs parameters(DescriptorKind kind) {
       param_int("seed", o.seed, 0, 2147483647, "RANSAC and k-d tree seed"),
       param_bool("report_unknown", true, "report regions no model explains as name 'unknown'"),
   };
-  for (const auto& p : bool_params()) specs.push_back(param_bool(p.name, o.*p.field, p.description));
+  for (const auto& p : bool_params())
+    specs.push_back(param_bool(p.name, o.*p.field, p.description));
   for (const auto& p : int_params())
     specs.push_back(param_int(p.name, o.*p.field, p.min, p.max, p.description));
   for (const auto& p : double_params())
@@ -137,8 +173,8 @@ Status LocalFeatureRecogniser::on_configure(const Context& context, const Params
   for (const auto& p : double_params())
     if (params.has(p.name)) o.*p.field = params.get_double(p.name);
   if (params.has("keypoints"))
-    o.keypoints = params.get_string("keypoints") == "uniform" ? KeypointMethod::Uniform
-                                                               : KeypointMethod::Iss;
+    o.keypoints =
+        params.get_string("keypoints") == "uniform" ? KeypointMethod::Uniform : KeypointMethod::Iss;
   if (params.has("seed")) o.seed = static_cast<std::uint32_t>(params.get_int("seed"));
   if (params.has("report_unknown")) report_unknown_ = params.get_bool("report_unknown");
   if (o.min_scale > o.max_scale) return make_error("min_scale is larger than max_scale");
@@ -182,6 +218,24 @@ perception::Indices all_of(const Cloud& cloud) {
 
 }  // namespace
 
+SceneObject to_scene_object(const Detection& d, const scene::ObjectModel& model) {
+  SceneObject o;
+  o.category = model.category;
+  o.name = model.name;
+  o.shape = model.shape;
+  o.model = model.id;
+  o.colour = perception::measure_colour(*d.support_points, all_of(*d.support_points)).word;
+  o.pose.linear() = d.pose.linear();
+  o.pose.translation() = d.pose * (d.scale * model.box_centre);
+  o.extents = model.extents * d.scale;
+  o.size_class = model.size_class_of(o.extents.maxCoeff());
+  o.confidence = std::clamp(d.fitness, 0.0, 1.0);
+  o.extra["support"] = std::to_string(d.support);
+  o.extra["visible"] = std::to_string(d.visible);
+  o.extra["rmse"] = std::to_string(d.rmse);
+  return o;
+}
+
 Result<Recognition> LocalFeatureRecogniser::do_recognise(const Frame& frame) {
   const std::string origin = frame.origin.empty() ? "frame" : frame.origin;
   if (!frame.cloud) return make_error(origin + ": no cloud");
@@ -200,22 +254,8 @@ Result<Recognition> LocalFeatureRecogniser::do_recognise(const Frame& frame) {
   recognition.stage_ms = out->stage_ms;
   int id = 0;
   for (const auto& d : out->detections) {
-    const scene::ObjectModel& model = *used_[d.model];
-    SceneObject o;
+    SceneObject o = to_scene_object(d, *used_[d.model]);
     o.id = ++id;
-    o.category = model.category;
-    o.name = model.name;
-    o.shape = model.shape;
-    o.model = model.id;
-    o.colour = perception::measure_colour(*d.support_points, all_of(*d.support_points)).word;
-    o.pose.linear() = d.pose.linear();
-    o.pose.translation() = d.pose * (d.scale * model.box_centre);
-    o.extents = model.extents * d.scale;
-    o.size_class = model.size_class_of(o.extents.maxCoeff());
-    o.confidence = std::clamp(d.fitness, 0.0, 1.0);
-    o.extra["support"] = std::to_string(d.support);
-    o.extra["visible"] = std::to_string(d.visible);
-    o.extra["rmse"] = std::to_string(d.rmse);
     recognition.objects.push_back(std::move(o));
   }
   if (report_unknown_) {

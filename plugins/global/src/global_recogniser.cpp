@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "features.hpp"
+#include "sortcell/localfeatures/recogniser.hpp"
 #include "sortcell/perception/colour.hpp"
 #include "sortcell/perception/preprocess.hpp"
 #include "sortcell/recogniser.hpp"
@@ -72,8 +73,9 @@ class GlobalRecogniser final : public Recogniser {
         param_int("views", 60, 4, 2000, "rendered views per model"),
         param_double("view_min_elevation_deg", 10.0, -90.0, 90.0, "lowest view elevation (deg)"),
         param_doubles("scales", {0.8, 0.9, 1.0, 1.1, 1.2}, "model sizes the views stand for"),
-        param_int("max_split", 4, 1, 8,
-                  "most objects a cluster is split into when it matches nothing"),
+        param_int("max_split", 1, 1, 8,
+                  "most objects a cluster is split into by k-means when it matches nothing "
+                  "(before the fallback); 1 = no split"),
         param_string("icp", "all", "which models get their pose fitted by ICP",
                      {"none", "asymmetric", "all"}),
         param_int("icp_iterations", 15, 1, 200, "ICP iterations"),
@@ -89,6 +91,13 @@ class GlobalRecogniser final : public Recogniser {
         param_double("max_free_space_violation", 0.15, 0.0, 1.0,
                      "objects with a larger fraction of contradicted model points are unknown; "
                      "0 = no check"),
+        param_string("fallback", "cshot",
+                     "local-feature pipeline for clusters no view explains (piles, fruit on "
+                     "fruit); none = report them unknown",
+                     {"none", "cshot", "fpfh"}),
+        param_double("fallback_min_support", 0.2, 0.0, 1.0,
+                     "share of a cluster's free points one fallback object must explain (one "
+                     "fruit of a pile of three explains about a third)"),
         param_int("seed", 42, 0, 1 << 30, "RANSAC seed"),
     };
   }
@@ -151,7 +160,7 @@ class GlobalRecogniser final : public Recogniser {
     views_ = std::move(*built);
     log().info("{} model views ready in {:.0f} ms{}", views_.size(), ms_since(t0),
                views_.loaded_from_cache() ? " (cache)" : "");
-    return {};
+    return configure_fallback(p.get_string("fallback"), p.get_double("fallback_min_support"), ctx);
   }
 
   Result<Recognition> do_recognise(const Frame& frame) override {
@@ -194,13 +203,27 @@ class GlobalRecogniser final : public Recogniser {
     }
     stage("classify");
 
-    int id = 1;
+    std::vector<const Candidate*> unexplained;
     for (const auto& c : found) {
       SceneObject o = describe(*cloud, c, table, frame);
-      o.id = id++;
-      out.objects.push_back(std::move(o));
+      if (o.name == "unknown" && fallback_)
+        unexplained.push_back(&c);
+      else
+        out.objects.push_back(std::move(o));
     }
     stage("pose");
+
+    if (fallback_) {
+      for (const Candidate* c : unexplained) {
+        if (context().stopping()) break;
+        auto objects = recognise_locally(*cloud, *c, table, frame);
+        if (objects.empty()) objects.push_back(describe_unknown(*cloud, *c, table));
+        for (auto& o : objects) out.objects.push_back(std::move(o));
+      }
+      stage("fallback");
+    }
+    int id = 1;
+    for (auto& o : out.objects) o.id = id++;
     return out;
   }
 
@@ -309,19 +332,10 @@ class GlobalRecogniser final : public Recogniser {
 
   SceneObject describe(const Cloud& cloud, const Candidate& c, const TableFrame& table,
                        const Frame& frame) const {
-    SceneObject o;
-    const pp::ColourEstimate colour = pp::measure_colour(cloud, c.indices);
-    o.colour = colour.word;
     const Measurement& m = c.measurement;
-    auto unknown = [&] {
-      o.category = "unknown";
-      o.name = "unknown";
-      o.extents = Eigen::Vector3d(m.major, m.minor, m.height);
-      o.pose.translation() =
-          m.from_frame(Eigen::Vector3d(m.centroid.x(), m.centroid.y(), 0.5 * m.height), table);
-      o.confidence = 0.0;
-      return o;
-    };
+    auto unknown = [&] { return describe_unknown(cloud, c, table); };
+    SceneObject o;
+    o.colour = pp::measure_colour(cloud, c.indices).word;
     if (!c.match.view || c.match.distance > max_distance_) return unknown();
     const View& v = *c.match.view;
     const auto& model = views_.model(v.model);
@@ -437,6 +451,74 @@ class GlobalRecogniser final : public Recogniser {
     return o;
   }
 
+  // A cluster no model explains: its measured colour, extents and centre.
+  static SceneObject describe_unknown(const Cloud& cloud, const Candidate& c,
+                                      const TableFrame& table) {
+    const Measurement& m = c.measurement;
+    SceneObject o;
+    o.category = "unknown";
+    o.name = "unknown";
+    o.colour = pp::measure_colour(cloud, c.indices).word;
+    o.extents = Eigen::Vector3d(m.major, m.minor, m.height);
+    o.pose.translation() =
+        m.from_frame(Eigen::Vector3d(m.centroid.x(), m.centroid.y(), 0.5 * m.height), table);
+    o.confidence = 0.0;
+    return o;
+  }
+
+  // The local-feature pipeline on one cluster's points alone (no crop, no plane, one
+  // region): it fits several models to a pile where one view cannot describe it. Its
+  // detections pass the same free-space check as the views' fits.
+  Status configure_fallback(const std::string& kind, double min_support, const Context& ctx) {
+    fallback_.reset();
+    if (kind == "none") return {};
+    namespace lf = sortcell::localfeatures;
+    lf::Options o;
+    o.descriptor = kind == "fpfh" ? lf::DescriptorKind::Fpfh : lf::DescriptorKind::ColorShot;
+    o.crop_to_table = false;
+    o.remove_plane = false;
+    o.cluster_tolerance = 0;
+    o.cluster_min_points = cluster_.min_size;
+    o.estimate_scale = true;
+    o.max_instances = 8;  // a row of touching fruit holds more than a pile's four
+    o.min_support = min_support;
+    o.min_scale = min_scale_;
+    o.max_scale = max_scale_;
+    std::vector<lf::Model> models;
+    for (const auto& m : views_.library().models) models.push_back({m.id, m.cloud});
+    const auto t0 = Clock::now();
+    auto pipeline = lf::Pipeline::create(o, std::move(models), ctx.cache_dir, ctx.logger);
+    if (!pipeline) return make_error("fallback " + kind + ": " + pipeline.message());
+    fallback_ = std::move(*pipeline);
+    log().info("fallback {} ready in {:.0f} ms", kind, ms_since(t0));
+    return {};
+  }
+
+  std::vector<SceneObject> recognise_locally(const Cloud& cloud, const Candidate& c,
+                                             const TableFrame& table, const Frame& frame) const {
+    const Cloud::Ptr region = pp::extract(cloud, c.indices);
+    auto out = fallback_->run(*region, table.camera, cell_);
+    if (!out) {
+      log().warn("fallback on a cluster of {} points: {}", c.indices.size(), out.message());
+      return {};
+    }
+    std::vector<SceneObject> objects;
+    for (const auto& d : out->detections) {
+      const int model = static_cast<int>(d.model);
+      const double violation = free_space_violation(frame, table, model, d.pose, d.scale);
+      if (!passes(1.0, violation)) {
+        log().debug("fallback's {} refused: free-space violation {:.3f}", views_.model(model).id,
+                    violation);
+        continue;
+      }
+      SceneObject o = sortcell::localfeatures::to_scene_object(d, views_.model(model));
+      o.extra["free_space_violation"] = std::to_string(violation);
+      o.extra["recognised_by"] = "fallback";
+      objects.push_back(std::move(o));
+    }
+    return objects;
+  }
+
   // The direction (in the measurement's lateral-depth plane) of the cluster's longest
   // horizontal spread, as an angle from the lateral axis.
   static double principal_yaw(const Cloud& cloud, const pp::Indices& indices, const Measurement& m,
@@ -540,6 +622,7 @@ class GlobalRecogniser final : public Recogniser {
   }
 
   Cloud robot_frame_;  // the frame in the robot frame, kept so its storage is reused
+  std::unique_ptr<sortcell::localfeatures::Pipeline> fallback_;  // null: none
   pp::PlaneOptions plane_;
   pp::ClusterOptions cluster_;
   MeasureOptions measure_;

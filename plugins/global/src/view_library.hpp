@@ -57,6 +57,7 @@ class ViewLibrary {
   // The k nearest views (by embedding distance), nearest first.
   std::vector<Match> nearest(const Measurement& cluster, int k) const;
 
+  const scene::ModelLibrary& library() const { return library_; }
   const scene::ObjectModel& model(int index) const { return library_.models[index]; }
   const ModelAligner& aligner(int index) const { return aligners_[index]; }
   double model_bottom(int index) const { return bottoms_[index]; }

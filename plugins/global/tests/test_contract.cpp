@@ -173,3 +173,42 @@ TEST_CASE("a flat object of the model's colour and footprint is unknown: free sp
   REQUIRE(named(*ball).size() == 1);
   CHECK(named(*ball)[0].name == "apple");
 }
+
+TEST_CASE("a ball resting on another: the views name one at most, the fallback both") {
+  using namespace sortcell;
+  using namespace sortcell::conformance;
+  auto lib = open_library(GlobalTraits::library());
+  TestEnvironment env;
+  auto views_only = configured<Recogniser>(
+      *lib, env, "{models: '" + test_model_library().string() + "', views: 24, fallback: none}");
+  auto with_fallback = configured<Recogniser>(*lib, env, GlobalTraits::recognition_params());
+  // The upper ball sits in the lower one's top, 2 cm beside its axis.
+  const Eigen::Vector3d lower(0.55, 0.0, 0.0), upper(0.55, 0.02, 0.065);
+  Cloud pile;
+  const auto apple = test_apple();
+  for (const Eigen::Vector3d& at : {lower, upper})
+    for (auto p : *apple) {
+      p.getVector3fMap() += at.cast<float>();
+      pile.push_back(p);
+    }
+  const Frame frame = make_frame(render_frame(&pile, Eigen::Isometry3d::Identity(), true), "pile");
+  auto alone = views_only->recognise(frame);
+  REQUIRE(alone.ok());
+  // The test has teeth: no view is the 14 cm of a ball on a ball.
+  CHECK(named(*alone).size() < 2);
+  auto both = with_fallback->recognise(frame);
+  REQUIRE(both.ok());
+  const auto objects = named(*both);
+  REQUIRE(objects.size() == 2);
+  int by_fallback = 0;
+  for (const auto& o : objects) {
+    CHECK(o.name == "apple");
+    by_fallback += o.extra.count("recognised_by");
+    const Eigen::Vector3d box(0, 0, 0.036);
+    const double d = std::min((o.pose.translation() - (lower + box)).norm(),
+                              (o.pose.translation() - (upper + box)).norm());
+    INFO("found at " << o.pose.translation().transpose());
+    CHECK(d < 0.01);
+  }
+  CHECK(by_fallback >= 1);
+}

@@ -14,6 +14,9 @@ namespace sortcell::localfeatures {
 // The declared parameters; defaults depend on the descriptor.
 ParamSpecs parameters(DescriptorKind kind);
 
+// The semantic-map object of one detection of `model` (id left 0).
+SceneObject to_scene_object(const Detection& detection, const scene::ObjectModel& model);
+
 class LocalFeatureRecogniser : public Recogniser {
  public:
   explicit LocalFeatureRecogniser(DescriptorKind kind) : kind_(kind) {}
