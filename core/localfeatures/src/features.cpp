@@ -10,9 +10,38 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <tuple>
 
 namespace sortcell::localfeatures::detail {
+namespace {
+
+// SHOT warns of every keypoint with a NaN normal in its support (depth edges): it
+// skips those normals, so the warnings say nothing a caller can act on. PCL's level
+// is one global: the outermost of concurrent pipelines restores it.
+class QuietPclWarnings {
+ public:
+  QuietPclWarnings() {
+    const std::lock_guard lock(mutex_);
+    if (depth_++ == 0) {
+      saved_ = pcl::console::getVerbosityLevel();
+      pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
+    }
+  }
+  ~QuietPclWarnings() {
+    const std::lock_guard lock(mutex_);
+    if (--depth_ == 0) pcl::console::setVerbosityLevel(saved_);
+  }
+  QuietPclWarnings(const QuietPclWarnings&) = delete;
+  QuietPclWarnings& operator=(const QuietPclWarnings&) = delete;
+
+ private:
+  static inline std::mutex mutex_;
+  static inline int depth_ = 0;
+  static inline pcl::console::VERBOSITY_LEVEL saved_ = pcl::console::L_INFO;
+};
+
+}  // namespace
 
 int descriptor_dimension(DescriptorKind kind) {
   return kind == DescriptorKind::ColorShot ? 1344 : 33;
@@ -170,14 +199,9 @@ Descriptors describe(const Cloud& cloud, const Normals& normals, pcl::Indices& k
   const int dimension = descriptor_dimension(options.descriptor);
   if (options.descriptor == DescriptorKind::ColorShot) {
     pcl::SHOTColorEstimationOMP<pcl::PointXYZRGBA, pcl::Normal, pcl::SHOT1344> shot;
-    // SHOT warns of every keypoint with a NaN normal in its support (depth edges): it
-    // skips those normals, so the warnings say nothing the caller can act on.
-    const auto level = pcl::console::getVerbosityLevel();
-    pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
-    Descriptors d =
-        compute<decltype(shot), pcl::SHOT1344>(shot, cloud, normals, keypoints, options, dimension);
-    pcl::console::setVerbosityLevel(level);
-    return d;
+    const QuietPclWarnings quiet;
+    return compute<decltype(shot), pcl::SHOT1344>(shot, cloud, normals, keypoints, options,
+                                                  dimension);
   }
   pcl::FPFHEstimationOMP<pcl::PointXYZRGBA, pcl::Normal, pcl::FPFHSignature33> fpfh;
   return compute<decltype(fpfh), pcl::FPFHSignature33>(fpfh, cloud, normals, keypoints, options,

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <filesystem>
-#include <flann/flann.hpp>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,7 +23,6 @@ struct ModelFeatures {
   bool coloured = false;  // the model carries colour (not all black)
 
   // Built after computing or loading.
-  std::unique_ptr<flann::Index<flann::L2<float>>> index;
   PointIndex points;  // over cloud
 };
 

@@ -56,14 +56,10 @@ bool has_colour(const Cloud& cloud) {
                      [&](const auto& p) { return (p.rgba & 0xffffffu) != first; });
 }
 
-void build_search(ModelFeatures& f, std::uint32_t seed) {
-  f.points.build(*f.cloud);
-  if (f.descriptors.rows() == 0) return;
-  flann::Matrix<float> data(f.descriptors.values.data(), f.descriptors.rows(),
-                            static_cast<std::size_t>(f.descriptors.dimension));
-  flann::seed_random(seed);  // randomised k-d trees: the same trees for the same seed
-  f.index = std::make_unique<flann::Index<flann::L2<float>>>(data, flann::KDTreeIndexParams(4));
-  f.index->buildIndex();
+// The rows of `d` as a row-major matrix (no copy).
+Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
+descriptor_matrix(const detail::Descriptors& d) {
+  return {d.values.data(), static_cast<Eigen::Index>(d.rows()), d.dimension};
 }
 
 ModelFeatures compute_model(const Model& model, const Options& options) {
@@ -456,7 +452,7 @@ Result<std::unique_ptr<Pipeline>> Pipeline::create(const Options& options,
     if (features->keypoints.empty())
       return make_error("model '" + model.id + "' yields no " + to_string(options.descriptor) +
                         " descriptor (too few points for the descriptor radius?)");
-    build_search(*features, options.seed);
+    features->points.build(*features->cloud);
     p->features_.push_back(std::make_unique<ModelFeatures>(std::move(*features)));
   }
   p->models_ = std::move(models);
@@ -558,24 +554,31 @@ Result<Output> Pipeline::run(const Cloud& robot_cloud, const Eigen::Vector3d& vi
       regions.size(), std::vector<std::vector<Correspondence>>(n_models));
   std::vector<float> nearest(keypoints.size() * n_models, std::numeric_limits<float>::max());
   if (descriptors.rows() > 0) {
+    // Exact nearest neighbours, one matrix product per model: descriptors are unit
+    // vectors, so |q - m|^2 = 2 - 2 q.m. (FLANN's randomised trees shuffle with
+    // std::random_device: their approximate answers changed from run to run.)
     StageTimer timer(t_matching);
-    flann::Matrix<float> query(descriptors.values.data(), descriptors.rows(),
-                               static_cast<std::size_t>(descriptors.dimension));
-    flann::SearchParams search(o.match_checks);
+    const auto query = descriptor_matrix(descriptors);
     for (std::size_t m = 0; m < n_models; ++m) {
       const ModelFeatures& model = *features_[m];
-      const int kk = std::min<int>(o.match_neighbours, static_cast<int>(model.descriptors.rows()));
-      std::vector<int> idx(query.rows * kk);
-      std::vector<float> dist(query.rows * kk);
-      flann::Matrix<int> idx_m(idx.data(), query.rows, kk);
-      flann::Matrix<float> dist_m(dist.data(), query.rows, kk);
-      model.index->knnSearch(query, idx_m, dist_m, kk, search);
-      for (std::size_t q = 0; q < query.rows; ++q) {
-        if (idx_m[q][0] >= 0) nearest[q * n_models + m] = dist_m[q][0];
-        for (int j = 0; j < kk; ++j) {
-          if (idx_m[q][j] < 0 || dist_m[q][j] > o.match_distance) continue;
+      const Eigen::MatrixXf dots = query * descriptor_matrix(model.descriptors).transpose();
+      const int kk = std::min<int>(o.match_neighbours, static_cast<int>(dots.cols()));
+      std::vector<std::pair<float, int>> best;  // (squared distance, model row), nearest first
+      for (Eigen::Index q = 0; q < dots.rows(); ++q) {
+        best.clear();
+        for (Eigen::Index j = 0; j < dots.cols(); ++j) {
+          const float d2 = std::max(0.0f, 2.0f - 2.0f * dots(q, j));
+          if (static_cast<int>(best.size()) == kk && d2 >= best.back().first) continue;
+          if (static_cast<int>(best.size()) == kk) best.pop_back();
+          best.insert(
+              std::upper_bound(best.begin(), best.end(), std::pair{d2, static_cast<int>(j)}),
+              {d2, static_cast<int>(j)});
+        }
+        if (!best.empty()) nearest[q * n_models + m] = best.front().first;
+        for (const auto& [d2, j] : best) {
+          if (d2 > o.match_distance) continue;
           const int r = region_of[keypoints[q]];
-          corrs[r][m].push_back({keypoints[q], model.keypoints[idx_m[q][j]]});
+          corrs[r][m].push_back({keypoints[q], model.keypoints[j]});
         }
       }
     }

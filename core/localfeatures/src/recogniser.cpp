@@ -99,8 +99,6 @@ const std::vector<IntParam>& int_params() {
       {"threads", &Options::threads, 1, 64, "OpenMP threads of normals, ISS and descriptors"},
       {"match_neighbours", &Options::match_neighbours, 1, 20,
        "model descriptors tried per scene descriptor"},
-      {"match_checks", &Options::match_checks, 1, 100000,
-       "k-d tree leaves visited per descriptor query"},
       {"candidate_models", &Options::candidate_models, 0, 1000,
        "models tried per region, best matched first; 0 = all"},
       {"ransac_iterations", &Options::ransac_iterations, 1, 1000000,

@@ -215,3 +215,26 @@ TEST_CASE("with size estimation, the model of the seen size wins over a scaled r
   CHECK(found_model(o, {{"big", big}, {"small", small}}, *small) == 1);
   CHECK(found_model(o, {{"small", small}, {"big", big}}, *big) == 1);
 }
+
+TEST_CASE("two pipelines built alike give the same answer on the same scene") {
+  // Each create() builds its own search structures: randomised ones (FLANN's forest
+  // shuffles with std::random_device) made the two disagree.
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+  truth.translate(Eigen::Vector3d(0.45, -0.05, 0.0))
+      .rotate(Eigen::AngleAxisd(1.1, Eigen::Vector3d::UnitZ()));
+  auto scene = table();
+  for (auto q : box_model()->points) {
+    q.getVector3fMap() = (truth * q.getVector3fMap().cast<double>()).cast<float>();
+    scene->push_back(q);
+  }
+  auto first = make(DescriptorKind::ColorShot)->run(*scene, kCamera, CellGeometry{});
+  auto second = make(DescriptorKind::ColorShot)->run(*scene, kCamera, CellGeometry{});
+  REQUIRE(first.ok());
+  REQUIRE(second.ok());
+  REQUIRE(!first->detections.empty());
+  REQUIRE(first->detections.size() == second->detections.size());
+  for (std::size_t i = 0; i < first->detections.size(); ++i) {
+    CHECK(first->detections[i].pose.matrix() == second->detections[i].pose.matrix());
+    CHECK(first->detections[i].fitness == second->detections[i].fitness);
+  }
+}

@@ -5,9 +5,11 @@
 // matter where the camera sees free space is rejected as unknown.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <thread>
 
 #include "features.hpp"
 #include "sortcell/localfeatures/recogniser.hpp"
@@ -26,6 +28,20 @@ constexpr double kPi = 3.14159265358979323846;
 
 double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+// Calls work(i) for i in [0, n) on up to `threads` threads (this one included),
+// each taking the next index as it finishes one.
+template <class Work>
+void for_each_index(std::size_t n, int threads, const Work& work) {
+  std::atomic<std::size_t> next{0};
+  auto run = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < n;) work(i);
+  };
+  std::vector<std::jthread> helpers;
+  for (std::size_t t = 1; t < std::min<std::size_t>(static_cast<std::size_t>(threads), n); ++t)
+    helpers.emplace_back(run);
+  run();
 }
 
 struct Candidate {
@@ -98,6 +114,8 @@ class GlobalRecogniser final : public Recogniser {
         param_double("fallback_min_support", 0.2, 0.0, 1.0,
                      "share of a cluster's free points one fallback object must explain (one "
                      "fruit of a pile of three explains about a third)"),
+        param_int("threads", 2, 1, 64,
+                  "threads that fit the clusters' poses and run the fallback, one cluster each"),
         param_int("seed", 42, 0, 1 << 30, "RANSAC seed"),
     };
   }
@@ -119,6 +137,7 @@ class GlobalRecogniser final : public Recogniser {
     cluster_.max_size = static_cast<int>(p.get_int("max_cluster_points"));
     max_distance_ = p.get_double("max_match_distance");
     max_split_ = static_cast<int>(p.get_int("max_split"));
+    threads_ = static_cast<int>(p.get_int("threads"));
     icp_mode_ = p.get_string("icp");
     icp_.iterations = static_cast<int>(p.get_int("icp_iterations"));
     icp_points_ = static_cast<std::size_t>(p.get_int("icp_points"));
@@ -203,22 +222,28 @@ class GlobalRecogniser final : public Recogniser {
     }
     stage("classify");
 
+    // Clusters are independent of each other from here on: one thread each.
+    std::vector<SceneObject> described(found.size());
+    for_each_index(found.size(), threads_,
+                   [&](std::size_t i) { described[i] = describe(*cloud, found[i], table, frame); });
     std::vector<const Candidate*> unexplained;
-    for (const auto& c : found) {
-      SceneObject o = describe(*cloud, c, table, frame);
-      if (o.name == "unknown" && fallback_)
-        unexplained.push_back(&c);
+    for (std::size_t i = 0; i < found.size(); ++i) {
+      if (described[i].name == "unknown" && fallback_)
+        unexplained.push_back(&found[i]);
       else
-        out.objects.push_back(std::move(o));
+        out.objects.push_back(std::move(described[i]));
     }
     stage("pose");
 
     if (fallback_) {
-      for (const Candidate* c : unexplained) {
-        if (context().stopping()) break;
-        auto objects = recognise_locally(*cloud, *c, table, frame);
-        if (objects.empty()) objects.push_back(describe_unknown(*cloud, *c, table));
-        for (auto& o : objects) out.objects.push_back(std::move(o));
+      std::vector<std::vector<SceneObject>> local(unexplained.size());
+      for_each_index(unexplained.size(), threads_, [&](std::size_t i) {
+        if (!context().stopping())
+          local[i] = recognise_locally(*cloud, *unexplained[i], table, frame);
+      });
+      for (std::size_t i = 0; i < unexplained.size(); ++i) {
+        if (local[i].empty()) local[i].push_back(describe_unknown(*cloud, *unexplained[i], table));
+        for (auto& o : local[i]) out.objects.push_back(std::move(o));
       }
       stage("fallback");
     }
@@ -637,7 +662,8 @@ class GlobalRecogniser final : public Recogniser {
   double max_free_space_violation_ = 0.15;
   std::size_t icp_points_ = 100;
   double max_distance_ = 2.5, min_scale_ = 0.8, max_scale_ = 1.2;
-  int max_split_ = 4;
+  int max_split_ = 1;
+  int threads_ = 2;
 };
 
 }  // namespace sortcell::global

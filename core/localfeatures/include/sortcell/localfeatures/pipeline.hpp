@@ -6,16 +6,16 @@
 // difference between the two plugins.
 #pragma once
 
+#include <pcl/types.h>
+#include <spdlog/logger.h>
+
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Geometry>
-#include <pcl/types.h>
-#include <spdlog/logger.h>
 
 #include "sortcell/result.hpp"
 #include "sortcell/types.hpp"
@@ -38,18 +38,18 @@ struct Options {
   DescriptorKind descriptor = DescriptorKind::ColorShot;
 
   // Pre-processing (on the scene, in the robot frame).
-  bool crop_to_table = true;     // keep the cell's work area only
-  double crop_below = 0.02;      // ... from this far under the table top
-  double crop_above = 0.30;      // ... to this far over it
-  bool remove_plane = true;      // RANSAC fit and removal of the table plane
+  bool crop_to_table = true;  // keep the cell's work area only
+  double crop_below = 0.02;   // ... from this far under the table top
+  double crop_above = 0.30;   // ... to this far over it
+  bool remove_plane = true;   // RANSAC fit and removal of the table plane
   double plane_distance = 0.008;
   double plane_max_tilt_deg = 15.0;  // <= 0: any plane (clouds without a known up axis)
-  double min_height = 0.006;     // points closer to the plane than this are table
-  double voxel = 0.004;          // voxel-grid leaf, scene and models alike
-  int outlier_k = 12;            // statistical outlier removal neighbours, 0 = off
+  double min_height = 0.006;         // points closer to the plane than this are table
+  double voxel = 0.004;              // voxel-grid leaf, scene and models alike
+  int outlier_k = 12;                // statistical outlier removal neighbours, 0 = off
   double outlier_stddev = 2.5;
   double cluster_tolerance = 0.008;  // 0 = no clustering: one region for all points
-  int cluster_min_points = 80;   // full-resolution points of a cluster worth recognising
+  int cluster_min_points = 80;       // full-resolution points of a cluster worth recognising
   int cluster_max_points = 200000;
 
   // Features.
@@ -64,13 +64,12 @@ struct Options {
   int min_region_keypoints = 30;    // fewer ISS keypoints in a region: add uniform ones
   int max_region_keypoints = 100;   // at most this many described per region (evenly chosen)
   double descriptor_radius = 0.03;
-  int threads = 1;               // OpenMP threads of normals, ISS and descriptors
+  int threads = 1;  // OpenMP threads of normals, ISS and descriptors
 
   // Matching: descriptors are L2-normalised, distances are squared.
   double match_distance = 0.5;
-  int match_neighbours = 2;      // model descriptors tried per scene descriptor
-  int match_checks = 32;         // k-d tree leaves visited per query (approximation)
-  int candidate_models = 0;      // models tried per region, best matched first; 0 = all
+  int match_neighbours = 2;  // model descriptors tried per scene descriptor
+  int candidate_models = 0;  // models tried per region, best matched first; 0 = all
 
   // Hypotheses: correspondence RANSAC with polygon pre-rejection.
   int ransac_iterations = 2000;
@@ -78,16 +77,16 @@ struct Options {
   double edge_similarity = 0.85;  // sample edge lengths in model and scene agree to this ratio
   int min_correspondences = 3;
   int min_inliers = 4;
-  int upright_hypotheses = 8;     // also try the model standing on the table at this many turns
-  int hypotheses = 4;             // distinct poses refined and verified per region and model
+  int upright_hypotheses = 8;  // also try the model standing on the table at this many turns
+  int hypotheses = 4;          // distinct poses refined and verified per region and model
   std::uint32_t seed = 7;
-  int max_instances = 4;          // objects looked for in one cluster
-  int min_instance_points = 20;   // fewer free (voxelled) points left: no further instance
+  int max_instances = 4;         // objects looked for in one cluster
+  int min_instance_points = 20;  // fewer free (voxelled) points left: no further instance
 
   // Refinement: ICP of the scene region onto the model.
   int icp_iterations = 30;
   double icp_max_distance = 0.012;
-  bool estimate_scale = false;    // similarity ICP: measures the object's size
+  bool estimate_scale = false;  // similarity ICP: measures the object's size
   double min_scale = 0.7;
   double max_scale = 1.4;
   // Every hypothesis is first refined and scored on this many region points with
@@ -98,14 +97,14 @@ struct Options {
 
   // Verification.
   double verify_distance = 0.006;
-  double min_support = 0.55;      // fraction of the region's points the model explains
-  double min_visible = 0.40;      // fraction of the model's visible points found in the scene
-  double visible_min_cos = 0.3;   // a model point faces the camera above this cosine
-  double colour_weight = 0.4;     // share of colour agreement in the fitness (coloured models)
-  double colour_tolerance = 0.15; // distance of mean chromaticities (r, g, b)/(r+g+b) scoring zero
-  double scale_sigma = 0.25;      // size prior: spread of log(scale) among models' rivals; 0 = none
+  double min_support = 0.55;       // fraction of the region's points the model explains
+  double min_visible = 0.40;       // fraction of the model's visible points found in the scene
+  double visible_min_cos = 0.3;    // a model point faces the camera above this cosine
+  double colour_weight = 0.4;      // share of colour agreement in the fitness (coloured models)
+  double colour_tolerance = 0.15;  // distance of mean chromaticities (r, g, b)/(r+g+b) scoring zero
+  double scale_sigma = 0.25;  // size prior: spread of log(scale) among models' rivals; 0 = none
   double min_fitness = 0.5;
-  double max_overlap = 0.3;       // a hypothesis whose support is claimed more than this loses
+  double max_overlap = 0.3;  // a hypothesis whose support is claimed more than this loses
 };
 
 // One object model: its cloud in its own frame (any density; voxelled like the scene).
@@ -115,15 +114,15 @@ struct Model {
 };
 
 struct Detection {
-  std::size_t model = 0;          // index into the models given to Pipeline::create
+  std::size_t model = 0;  // index into the models given to Pipeline::create
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // model frame -> robot frame
-  double scale = 1.0;             // measured size relative to the model
-  double fitness = 0.0;           // 0..1
-  double support = 0.0;           // fraction of the region explained
-  double visible = 0.0;           // fraction of the visible model found
-  double rmse = 0.0;              // of the supporting points (m)
-  Eigen::Vector3d mean_rgb = Eigen::Vector3d::Zero();  // 0..1, of the supporting scene points
-  Cloud::Ptr support_points;      // the scene points (robot frame) that support it
+  double scale = 1.0;                                      // measured size relative to the model
+  double fitness = 0.0;                                    // 0..1
+  double support = 0.0;                                    // fraction of the region explained
+  double visible = 0.0;                                    // fraction of the visible model found
+  double rmse = 0.0;                                       // of the supporting points (m)
+  Eigen::Vector3d mean_rgb = Eigen::Vector3d::Zero();      // 0..1, of the supporting scene points
+  Cloud::Ptr support_points;  // the scene points (robot frame) that support it
 };
 
 struct Output {
@@ -137,8 +136,7 @@ struct ModelFeatures;  // keypoints, descriptors and search structures of one mo
 class Pipeline {
  public:
   // Computes the features of every model, or reads them from `cache_dir` (empty: no cache).
-  static Result<std::unique_ptr<Pipeline>> create(const Options& options,
-                                                  std::vector<Model> models,
+  static Result<std::unique_ptr<Pipeline>> create(const Options& options, std::vector<Model> models,
                                                   const std::filesystem::path& cache_dir,
                                                   std::shared_ptr<spdlog::logger> logger);
   ~Pipeline();
