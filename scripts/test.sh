@@ -22,10 +22,10 @@ ctest --test-dir "$build" --output-on-failure -j "$jobs"
 step "out-of-tree plugin example"
 "$root/examples/third_party_plugin/check.sh" "$build"
 
-# Under the sanitizers: every part but the local-feature recognisers (cshot, fpfh:
-# their PCL templates would cost a long second build on CI's two cores) and the
-# calibration and model-building tools; the session runs closed loop with the
-# default cell's plugins (see docs/build.md).
+# Under the sanitizers: every part but the cshot and fpfh plugins' own tests (the
+# local-feature library is built, as the global recogniser's fallback, and runs in
+# global_contract) and the calibration and model-building tools; the session runs
+# closed loop with the default cell's plugins (see docs/build.md).
 asan_tests=(understanding_tests topic_tree_tests topic_tree_contract test_canopen simulator.contract
   socketcan.contract test_kernel test_program test_kinematics test_robot_language
   test_robot_language_contract test_text_contract perception_tests global_contract
@@ -34,9 +34,9 @@ asan_tests=(understanding_tests topic_tree_tests topic_tree_contract test_canope
   sortcell_plugin_simulator)
 asan_ctest='^(understanding_tests|topic_tree_tests|topic_tree_contract|canopen.unit|simulator.contract|socketcan.contract|kernel|program.unit|kinematics.arm|robot_language.unit|test_robot_language_contract|test_text_contract|perception_tests|global_contract|synthetic.contract|pcd.contract|session)$'
 # Under ThreadSanitizer: the parts that run threads of their own (the socketcan bus,
-# the speech capture thread).
-tsan_tests=(test_canopen socketcan.contract test_speech_parts)
-tsan_ctest='^(canopen.unit|socketcan.contract|speech_parts)$'
+# the speech capture thread, the global recogniser's per-cluster threads).
+tsan_tests=(test_canopen socketcan.contract test_speech_parts global_contract sortcell_plugin_global)
+tsan_ctest='^(canopen.unit|socketcan.contract|speech_parts|global_contract)$'
 sanitized() {  # NAME SANITIZER CTEST-REGEX TARGET...
   local dir="${build}-$1" sanitizer="$2" regex="$3"
   shift 3
@@ -44,7 +44,7 @@ sanitized() {  # NAME SANITIZER CTEST-REGEX TARGET...
     -DSORTCELL_SANITIZE="$sanitizer"
   cmake --build "$dir" -j "$jobs" --target "$@"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    TSAN_OPTIONS=halt_on_error=1 ctest --test-dir "$dir" --output-on-failure -j "$jobs" -R "$regex"
+    TSAN_OPTIONS="halt_on_error=1 suppressions=$root/tests/tsan.supp" ctest --test-dir "$dir" --output-on-failure -j "$jobs" -R "$regex"
 }
 if [ "$sanitize" = 1 ]; then
   step "AddressSanitizer + UndefinedBehaviorSanitizer build (subset)"

@@ -93,14 +93,12 @@ Indices to_robot_frame_and_crop(const Cloud& camera_cloud, const Eigen::Isometry
   out.points.resize(camera_cloud.size());
   Indices inside;
   for (std::size_t i = 0; i < camera_cloud.size(); ++i) {
-    auto p = camera_cloud[i];
-    if (finite(p)) {
-      p.getVector3fMap() = T * p.getVector3fMap();
-      if (p.x >= lo.x() && p.x <= hi.x() && p.y >= lo.y() && p.y <= hi.y() && p.z >= lo.z() &&
-          p.z <= hi.z())
-        inside.push_back(static_cast<int>(i));
-    }
-    out.points[i] = p;
+    auto& p = out.points[i];
+    p = camera_cloud[i];
+    p.getVector3fMap() = T * p.getVector3fMap();  // NaN stays NaN and fails the test below
+    if (p.x >= lo.x() && p.x <= hi.x() && p.y >= lo.y() && p.y <= hi.y() && p.z >= lo.z() &&
+        p.z <= hi.z())
+      inside.push_back(static_cast<int>(i));
   }
   take_layout(camera_cloud, out);
   return inside;
@@ -259,15 +257,18 @@ Clusters organised_clusters(const Cloud& organised, const Indices& indices,
       }
     }
   }
-  std::vector<int> label(n, -1);
+  // Every root found first; then a root's own slot holds its cluster as -2 - number
+  // (no second frame-sized array).
+  std::vector<int> root_of(indices.size());
+  for (std::size_t k = 0; k < indices.size(); ++k) root_of[k] = find(indices[k]);
   Clusters clusters;
-  for (int i : indices) {
-    const int root = find(i);
-    if (label[root] < 0) {
-      label[root] = static_cast<int>(clusters.size());
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    int& mark = parent[root_of[k]];
+    if (mark >= 0) {
+      mark = -2 - static_cast<int>(clusters.size());
       clusters.emplace_back();
     }
-    clusters[label[root]].push_back(i);
+    clusters[-2 - mark].push_back(indices[k]);
   }
   std::erase_if(clusters, [&](const Indices& c) {
     return static_cast<int>(c.size()) < options.min_size ||

@@ -393,7 +393,7 @@ class GlobalRecogniser final : public Recogniser {
     pose.translation() = m.from_frame(f, table) - pose.linear() * (s * model.box_centre);
 
     const bool refine = icp_mode_ == "all" || (icp_mode_ == "asymmetric" && !model.symmetric);
-    double inliers = 1.0, violated = 0.0;
+    double inliers = 1.0, violated = 0.0, rms = 0.0;
     if (refine) {
       // A nearly flat view (a banana from above) looks the same turned half a turn
       // about the vertical, but puts the box centre on the wrong side: try both, and
@@ -453,10 +453,11 @@ class GlobalRecogniser final : public Recogniser {
         log().debug("start {} of {} (screened {:.4f}): inliers {:.3f}, free-space violation {:.3f}",
                     k + 1, ranked.size(), ranked[k].first, r.inlier_fraction, violation);
         if (k == 0 || passes(r.inlier_fraction, violation))
-          pose = refined, inliers = r.inlier_fraction, violated = violation;
+          pose = refined, inliers = r.inlier_fraction, violated = violation, rms = s * r.rms;
         if (passes(inliers, violated)) break;
       }
       o.extra["icp_inliers"] = std::to_string(inliers);
+      o.extra["icp_rms"] = std::to_string(rms);
     } else {
       violated = free_space_violation(frame, table, v.model, pose, s);
     }
