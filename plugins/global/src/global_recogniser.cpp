@@ -2,7 +2,8 @@
 // then name each cluster by the nearest model view in size, colour (and optionally
 // global shape); the pose starts from that view (box centre behind the visible side,
 // rotation in the table frame) and is fitted to the cluster by ICP; a fit that puts
-// matter where the camera sees free space is rejected as unknown.
+// matter where the camera sees free space is rejected as unknown. A cluster no view
+// explains (a pile) goes to the local-feature pipeline of core/localfeatures.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <atomic>
