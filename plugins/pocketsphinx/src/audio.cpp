@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstring>
 #include <fstream>
 #include <numbers>
@@ -35,6 +36,33 @@ void put16(std::string& out, std::uint16_t v) {
   out.push_back(char(v & 0xff));
   out.push_back(char(v >> 8));
 }
+
+// In-place radix-2 FFT of a power-of-two length; `inverse` without the 1/n.
+void fft(std::vector<std::complex<double>>& a, bool inverse) {
+  const std::size_t n = a.size();
+  for (std::size_t i = 1, j = 0; i < n; ++i) {
+    std::size_t bit = n >> 1;
+    for (; j & bit; bit >>= 1) j ^= bit;
+    j ^= bit;
+    if (i < j) std::swap(a[i], a[j]);
+  }
+  for (std::size_t len = 2; len <= n; len <<= 1) {
+    const double angle = 2.0 * std::numbers::pi / double(len) * (inverse ? 1.0 : -1.0);
+    const std::complex<double> step(std::cos(angle), std::sin(angle));
+    for (std::size_t i = 0; i < n; i += len) {
+      std::complex<double> w(1.0, 0.0);
+      for (std::size_t k = 0; k < len / 2; ++k) {
+        const auto u = a[i + k], v = a[i + k + len / 2] * w;
+        a[i + k] = u + v;
+        a[i + k + len / 2] = u - v;
+        w *= step;
+      }
+    }
+  }
+}
+
+// E1(x), the exponential integral, for x > 0.
+double expint_e1(double x) { return -std::expint(-x); }
 
 }  // namespace
 
@@ -74,8 +102,8 @@ Result<Audio> read_wav(const std::filesystem::path& file) {
     return make_error(where + "unsupported sample format " + std::to_string(format) + " with " +
                       std::to_string(bits) + " bits (expected integer PCM or 32-bit float)");
   if (channels < 1 || rate < 1000 || rate > 384000)
-    return make_error(where + "implausible header: " + std::to_string(channels) +
-                      " channels at " + std::to_string(rate) + " Hz");
+    return make_error(where + "implausible header: " + std::to_string(channels) + " channels at " +
+                      std::to_string(rate) + " Hz");
 
   const std::size_t width = std::size_t(bits / 8);
   const std::size_t frames = data_size / (width * std::size_t(channels));
@@ -121,7 +149,8 @@ Result<Audio> read_raw(const std::filesystem::path& file, int sample_rate) {
 
 Result<Audio> read_audio(const std::filesystem::path& file) {
   std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   if (ext == ".raw" || ext == ".pcm") return read_raw(file);
   return read_wav(file);
 }
@@ -172,8 +201,8 @@ Audio resample(const Audio& audio, int rate) {
   }
   const double ratio = double(rate) / audio.sample_rate;
   const double cutoff = std::min(1.0, ratio) * 0.95;  // of the input's Nyquist, with a margin
-  constexpr int kHalfTaps = 16;                        // zero crossings each side
-  const double half_width = kHalfTaps / cutoff;        // in input samples
+  constexpr int kHalfTaps = 16;                       // zero crossings each side
+  const double half_width = kHalfTaps / cutoff;       // in input samples
   const auto n_in = std::ptrdiff_t(audio.samples.size());
   Audio out;
   out.sample_rate = rate;
@@ -186,12 +215,106 @@ Audio resample(const Audio& audio, int rate) {
     for (std::ptrdiff_t k = lo; k <= hi; ++k) {
       const double x = (t - double(k)) * cutoff;
       const double sinc = x == 0.0 ? 1.0 : std::sin(std::numbers::pi * x) / (std::numbers::pi * x);
-      const double w = 0.5 + 0.5 * std::cos(std::numbers::pi * (t - double(k)) / half_width);  // Hann
+      const double w =
+          0.5 + 0.5 * std::cos(std::numbers::pi * (t - double(k)) / half_width);  // Hann
       acc += audio.samples[std::size_t(k)] * sinc * w;
     }
     out.samples[j] = clamp16(acc * cutoff);
   }
   return out;
+}
+
+std::vector<std::int16_t> denoise_mmse(const std::vector<std::int16_t>& samples, int sample_rate,
+                                       const DenoiseOptions& o) {
+  // 32 ms frames (512 samples at 16 kHz), a quarter of that apart.
+  std::size_t n = 1;
+  while (double(n) < 0.032 * sample_rate) n <<= 1;
+  const std::size_t hop = n / 4, bins = n / 2 + 1;
+  if (samples.size() < 2 * n) return samples;
+  // Mirrored at both ends, so that every sample lies under four whole frames.
+  std::vector<double> x;
+  x.reserve(samples.size() + 3 * n);
+  for (std::size_t i = n; i > 0; --i) x.push_back(samples[i]);
+  x.insert(x.end(), samples.begin(), samples.end());
+  for (std::size_t i = 0; i < n || (x.size() - n) % hop != 0; ++i)
+    x.push_back(samples[samples.size() - 2 - (i % (samples.size() - 1))]);
+  std::vector<double> window(n);
+  for (std::size_t i = 0; i < n; ++i)
+    window[i] = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * double(i) / double(n));  // periodic
+  const std::size_t frames = (x.size() - n) / hop + 1;
+
+  std::vector<std::vector<std::complex<double>>> spectra(frames);
+  std::vector<double> frame_power(frames, 0.0);
+  for (std::size_t l = 0; l < frames; ++l) {
+    std::vector<std::complex<double>> a(n);
+    for (std::size_t i = 0; i < n; ++i) a[i] = x[l * hop + i] * window[i];
+    fft(a, false);
+    a.resize(bins);
+    for (const auto& y : a) frame_power[l] += std::norm(y);
+    spectra[l] = std::move(a);
+  }
+
+  // The first noise estimate: the mean periodogram of the frames within
+  // `quiet_db` of the quietest ones (the 5th percentile of frame power). Noise
+  // frames lie within a dB or two of each other; where the quiet frames are
+  // digital silence (clean synthesised speech), weak speech stays out of it.
+  std::vector<double> sorted = frame_power;
+  std::sort(sorted.begin(), sorted.end());
+  const double limit = sorted[frames / 20] * std::pow(10.0, o.quiet_db / 10.0);
+  const std::size_t most = std::max<std::size_t>(1, std::size_t(o.quiet_fraction * double(frames)));
+  std::vector<double> noise(bins, 0.0);
+  std::size_t quiet = 0;
+  for (std::size_t l = 0; l < frames && quiet < most; ++l) {
+    if (frame_power[l] > limit) continue;
+    for (std::size_t k = 0; k < bins; ++k) noise[k] += std::norm(spectra[l][k]);
+    ++quiet;
+  }
+  const double tiny = 1e-2 * double(n);  // well below one LSB of noise
+  for (auto& v : noise) v = std::max(v / double(quiet), tiny);
+  // Nothing to remove: the quiet frames lie far below the speech (the louder
+  // half of the frames), where the acoustic model copes on its own.
+  double noise_total = 0.0, loud_total = 0.0;
+  for (double v : noise) noise_total += v;
+  for (std::size_t l = frames / 2; l < frames; ++l) loud_total += sorted[l];
+  loud_total /= double(frames - frames / 2);
+  if (10.0 * std::log10(loud_total / noise_total) > o.skip_snr_db) return samples;
+
+  const double gain_floor = std::pow(10.0, o.floor_db / 20.0);
+  const double prior_floor = std::pow(10.0, o.min_prior_snr_db / 10.0);
+  std::vector<double> last_amp2(bins, 0.0);
+  std::vector<double> out(x.size(), 0.0), norm(x.size(), 0.0);
+  for (std::size_t l = 0; l < frames; ++l) {
+    auto& y = spectra[l];
+    // Frames near the noise level refine the estimate (slowly changing noise).
+    double noise_power = 0.0;
+    for (double v : noise) noise_power += v;
+    if (frame_power[l] < 2.0 * noise_power)
+      for (std::size_t k = 0; k < bins; ++k)
+        noise[k] = std::max(tiny, 0.95 * noise[k] + 0.05 * std::norm(y[k]));
+    for (std::size_t k = 0; k < bins; ++k) {
+      const double gamma = std::norm(y[k]) / noise[k];  // a-posteriori SNR
+      const double ml = std::max(gamma - 1.0, 0.0);
+      const double xi = std::max(
+          prior_floor, l == 0 ? o.smoothing + (1.0 - o.smoothing) * ml
+                              : o.smoothing * last_amp2[k] / noise[k] + (1.0 - o.smoothing) * ml);
+      const double v = std::max(xi * gamma / (1.0 + xi), 1e-10);
+      double gain = xi / (1.0 + xi) * std::exp(0.5 * expint_e1(v));
+      gain = std::clamp(gain, gain_floor, 1.0);
+      y[k] *= gain;
+      last_amp2[k] = std::norm(y[k]);
+    }
+    std::vector<std::complex<double>> full(n);
+    for (std::size_t k = 0; k < bins; ++k) full[k] = y[k];
+    for (std::size_t k = bins; k < n; ++k) full[k] = std::conj(y[n - k]);
+    fft(full, true);
+    for (std::size_t i = 0; i < n; ++i) {
+      out[l * hop + i] += full[i].real() / double(n) * window[i];
+      norm[l * hop + i] += window[i] * window[i];
+    }
+  }
+  std::vector<std::int16_t> result(samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) result[i] = clamp16(out[n + i] / norm[n + i]);
+  return result;
 }
 
 double energy_db(const std::int16_t* samples, std::size_t count) {
@@ -264,7 +387,8 @@ void Vad::frame(const std::int16_t* f) {
   }
   const std::size_t onset_len = std::size_t(speech_frames_) * frame_len_;
   const std::size_t keep = pad + onset_len + std::size_t(options_.min_speech * rate_) + frame_len_;
-  if (history_.size() > 4 * keep) history_.erase(history_.begin(), history_.end() - std::ptrdiff_t(keep));
+  if (history_.size() > 4 * keep)
+    history_.erase(history_.begin(), history_.end() - std::ptrdiff_t(keep));
   if (state_ == State::Onset && speech_frames_ >= int(options_.min_speech * frames_per_s)) {
     // Start the utterance `padding` before the first speech frame of the onset.
     const std::size_t want = std::min(history_.size(), onset_len + pad);
@@ -312,7 +436,8 @@ std::vector<std::int16_t> speech_span(const Audio& audio, const VadOptions& opti
   if (vad.flush()) note();
   if (end <= begin) return {};
   end = std::min(audio.samples.size(), end);
-  return {audio.samples.begin() + std::ptrdiff_t(begin), audio.samples.begin() + std::ptrdiff_t(end)};
+  return {audio.samples.begin() + std::ptrdiff_t(begin),
+          audio.samples.begin() + std::ptrdiff_t(end)};
 }
 
 }  // namespace sortcell::speech

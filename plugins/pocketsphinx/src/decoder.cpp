@@ -2,6 +2,7 @@
 
 #include <pocketsphinx.h>
 
+#include <algorithm>
 #include <cctype>
 #include <fstream>
 #include <iterator>
@@ -106,6 +107,19 @@ Result<std::vector<Pronunciation>> read_dictionary(const std::filesystem::path& 
   return out;
 }
 
+Result<std::vector<std::string>> split_decoder_args(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> out;
+  for (std::string token; in >> token;) out.push_back(token);
+  if (out.size() % 2 != 0)
+    return make_error("decoder arguments '" + text + "': expected name/value pairs");
+  for (std::size_t i = 0; i < out.size(); i += 2)
+    if (out[i].size() < 2 || out[i][0] != '-')
+      return make_error("decoder arguments '" + text + "': '" + out[i] +
+                        "' is not an argument name (e.g. -wip)");
+  return out;
+}
+
 Result<std::unique_ptr<Decoder>> Decoder::create(const DecoderOptions& o) {
   for (const auto& [what, path] :
        {std::pair{"acoustic model", o.model_dir}, std::pair{"dictionary", o.dictionary}})
@@ -125,11 +139,42 @@ Result<std::unique_ptr<Decoder>> Decoder::create(const DecoderOptions& o) {
   const std::string beam = number(o.beam), wbeam = number(o.word_beam),
                     lw = number(o.language_weight);
   // Our own VAD cuts utterances: the decoder must see every frame it is given.
-  d->config_ =
-      cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(), "-beam",
-                  beam.c_str(), "-wbeam", wbeam.c_str(), "-lw", lw.c_str(), "-remove_silence", "no",
-                  "-bestpath", "yes", "-logfn", "/dev/null", nullptr);
-  if (!d->config_) return make_error("PocketSphinx refused its configuration");
+  // argv[0] is a program name to the parser; the rest are name/value pairs,
+  // the project's extra arguments last so that they win.
+  std::vector<std::string> args = {"sortcell",
+                                   "-hmm",
+                                   hmm,
+                                   "-dict",
+                                   dict,
+                                   "-beam",
+                                   beam,
+                                   "-wbeam",
+                                   wbeam,
+                                   "-lw",
+                                   lw,
+                                   "-remove_silence",
+                                   "no",
+                                   "-remove_noise",
+                                   o.remove_noise ? "yes" : "no",
+                                   "-bestpath",
+                                   "yes",
+                                   "-logfn",
+                                   "/dev/null"};
+  for (std::size_t i = 0; i + 1 < o.extra_args.size(); i += 2) {
+    auto same = std::find(args.begin() + 1, args.end(), o.extra_args[i]);
+    if (same != args.end() && (same - args.begin()) % 2 == 1) {
+      *(same + 1) = o.extra_args[i + 1];  // a repeated name: the later value
+    } else {
+      args.push_back(o.extra_args[i]);
+      args.push_back(o.extra_args[i + 1]);
+    }
+  }
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  d->config_ = cmd_ln_parse_r(nullptr, ps_args(), std::int32_t(argv.size()), argv.data(), TRUE);
+  if (!d->config_)
+    return make_error(
+        "PocketSphinx refused its configuration (an unknown decoder argument or a bad value)");
   d->ps_ = ps_init(d->config_);
   if (!d->ps_) return make_error("PocketSphinx could not load the model in " + hmm);
   for (std::size_t i = 0; i < extra.size(); ++i) {

@@ -25,7 +25,17 @@ struct DecoderOptions {
   double word_beam = 7e-29;
   double language_weight = 6.5;
   int nbest = 10;
+  // PocketSphinx's spectral noise removal keeps its noise estimate from one
+  // utterance to the next: results would depend on what was decoded before.
+  bool remove_noise = false;
+  // More PocketSphinx arguments as name/value pairs ("-wip", "0.1", ...), applied
+  // after the ones above; the decoder refuses unknown names or bad values.
+  std::vector<std::string> extra_args;
 };
+
+// Splits "-wip 0.1 -silprob 0.1" into name/value pairs; the message names what
+// is wrong (an odd count, a name without its leading '-').
+Result<std::vector<std::string>> split_decoder_args(const std::string& text);
 
 struct Hypothesis {
   std::string text;           // best grammar path, empty when none

@@ -115,6 +115,10 @@ Grammar build_grammar(const Lexicon& lexicon, const Vocabulary& scene,
   j << (polite.empty() ? "public <utterance> = <command>;\n"
                        : "public <utterance> = [<polite>] <command> [<polite>];\n");
   // Whole commands first; fragments answer the cell's questions ("in the left basket").
+  // PocketSphinx (5prealpha) turns an alternative that is a rule reference into
+  // a null transition without its weight: these weights change nothing (the
+  // development set decoded bit-identically with all of them 1). Word weights
+  // (the scene's, below) do count.
   j << "<command> = /10/ <sort> | /1/ <destination> | /1/ <object> | /3/ <stop> | /3/ <status>"
        " | /1/ <forget> | /1/ <list>;\n";
   // Object and destination in either order, the verb may be left out of an answer.

@@ -51,18 +51,30 @@ class PocketSphinxSpeech final : public SpeechIO {
                    "folder of the understanding's lexicons (default: the project's)"),
         param_double("scene_weight", 3.0, 1.0, 100.0,
                      "grammar weight of the scene's own words against other words"),
-        param_double("reject_gap", 0.4, -5.0, 20.0,
+        param_double("reject_gap", 0.25, -5.0, 20.0,
                      "reject when the grammar path is this much worse per frame than a free "
                      "loop of words (natural log)"),
         param_double("gap_scale", 0.1, 0.01, 10.0, "softness of the confidence around reject_gap"),
         param_double("beam", 1e-48, 1e-100, 1e-10, "decoder beam"),
         param_double("word_beam", 7e-29, 1e-100, 1e-10, "decoder word beam"),
         param_double("language_weight", 6.5, 0.5, 30.0, "weight of grammar probabilities"),
+        param_bool("remove_noise", false,
+                   "PocketSphinx's own noise removal; its noise estimate carries over from "
+                   "one utterance to the next (and from the grammar pass to the word loop)"),
+        param_string("decoder_args", std::string(),
+                     "more PocketSphinx arguments, name/value pairs (e.g. '-wip 0.1 -silprob "
+                     "0.1'); they win over the settings above"),
         param_int("nbest", 10, 1, 100, "hypotheses checked against the parser"),
         param_double("timeout", 8.0, 0.5, 3600.0,
                      "seconds of audio without speech before listen() reports silence"),
         param_double("vad_threshold_db", 10.0, 2.0, 40.0, "speech: dB above the noise floor"),
         param_double("vad_min_level_db", -55.0, -90.0, 0.0, "speech: at least this loud (dBFS)"),
+        param_string("denoise", "mmse",
+                     "noise reduction before recognition: none, or mmse (MMSE log-spectral "
+                     "amplitude estimator with a noise estimate from the quiet frames)",
+                     {"none", "mmse"}),
+        param_double("denoise_floor_db", -30.0, -60.0, 0.0,
+                     "mmse: the lowest gain (dB); what is left of the noise"),
         param_double("end_silence", 0.6, 0.1, 5.0, "seconds of quiet that end an utterance"),
         param_string("speak_to", "device", "where say() goes: device or wav", {"device", "wav"}),
         param_path("wav_out", std::string(),
@@ -85,6 +97,10 @@ class PocketSphinxSpeech final : public SpeechIO {
     d.word_beam = p.get_double("word_beam");
     d.language_weight = p.get_double("language_weight");
     d.nbest = int(p.get_int("nbest"));
+    d.remove_noise = p.get_bool("remove_noise");
+    auto extra = speech::split_decoder_args(p.get_string("decoder_args"));
+    if (!extra) return extra.error();
+    d.extra_args = std::move(*extra);
     if (!std::filesystem::exists(d.extra_dictionary)) {
       log().warn("no extra dictionary at {}; words missing from the dictionary stay unheard",
                  d.extra_dictionary.string());
@@ -108,6 +124,8 @@ class PocketSphinxSpeech final : public SpeechIO {
     vad_.threshold_db = p.get_double("vad_threshold_db");
     vad_.min_level_db = p.get_double("vad_min_level_db");
     vad_.end_silence = p.get_double("end_silence");
+    denoise_ = p.get_string("denoise") == "mmse";
+    denoise_options_.floor_db = p.get_double("denoise_floor_db");
     speak_to_ = p.get_string("speak_to");
     if (!p.get_string("wav_out").empty()) wav_out_ = p.get_path("wav_out");
     if (speak_to_ == "wav" && wav_out_.empty())
@@ -239,8 +257,11 @@ class PocketSphinxSpeech final : public SpeechIO {
     if (!audio)
       return make_error(
           Diagnostic{script_path_.string(), line.number, 1, audio.message()}.format());
-    const Audio clip = speech::resample(*audio, speech::kDecoderRate);
-    return recognise(speech::speech_span(clip, vad_));
+    Audio clip = speech::resample(*audio, speech::kDecoderRate);
+    // A whole turn: the noise estimate sees all of it, and the VAD the cleaned audio.
+    if (denoise_)
+      clip.samples = speech::denoise_mmse(clip.samples, clip.sample_rate, denoise_options_);
+    return recognise(speech::speech_span(clip, vad_), true);
   }
 
   // The capture device and stdin are live: they go on while the arm moves.
@@ -340,10 +361,13 @@ class PocketSphinxSpeech final : public SpeechIO {
     return quiet;  // silence until the timeout (or a stop)
   }
 
-  Result<Utterance> recognise(const std::vector<std::int16_t>& samples) {
+  // `denoised`: the samples went through the noise reduction already.
+  Result<Utterance> recognise(std::vector<std::int16_t> samples, bool denoised = false) {
     Utterance u;
     u.language = "en";
     if (samples.empty()) return u;  // Silence
+    if (denoise_ && !denoised)
+      samples = speech::denoise_mmse(samples, speech::kDecoderRate, denoise_options_);
     // The first hypothesis the parser makes sense of (the grammar allows fragments).
     auto h = decoder_->decode(samples, [&](const std::string& text) {
       return understanding_.understand(text, "en").intent != Intent::Unknown;
@@ -371,8 +395,10 @@ class PocketSphinxSpeech final : public SpeechIO {
   understanding::Understanding understanding_;
   speech::GrammarOptions grammar_options_;
   speech::VadOptions vad_;
+  bool denoise_ = false;
+  speech::DenoiseOptions denoise_options_;
   Vocabulary vocabulary_;
-  double reject_gap_ = 0.4, gap_scale_ = 0.1, timeout_ = 8.0;
+  double reject_gap_ = 0.25, gap_scale_ = 0.1, timeout_ = 8.0;
   std::string speak_to_ = "device";
   std::filesystem::path wav_out_;
   speech::VoiceSettings voice_en_, voice_zh_;

@@ -131,6 +131,38 @@ TEST_CASE("the VAD finds speech-like sound between silences, and nothing in nois
   CHECK(utterances == 2);
 }
 
+TEST_CASE("the MMSE denoiser removes white noise around and under a tone and keeps the tone") {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> white(0.0, 800.0);  // about 0 dB SNR under the tone
+  const Audio clean =
+      concat({Audio{16000, std::vector<std::int16_t>(16000)}, tone(700.0, 1.0, 16000, 1600.0),
+              Audio{16000, std::vector<std::int16_t>(16000)}});
+  Audio noisy = clean;
+  for (auto& x : noisy.samples) x = std::int16_t(std::lround(x + white(rng)));
+  const auto cleaned = denoise_mmse(noisy.samples);
+  REQUIRE(cleaned.size() == noisy.samples.size());
+  // The quiet second before the tone: the noise falls by well over 10 dB.
+  CHECK(energy_db(cleaned.data() + 2000, 12000) <
+        energy_db(noisy.samples.data() + 2000, 12000) - 12.0);
+  // Under the tone what is left is close to the tone itself (error well below the noise).
+  double err = 0.0, noise = 0.0;
+  for (std::size_t i = 18000; i < 30000; ++i) {
+    err += std::pow(double(cleaned[i]) - clean.samples[i], 2);
+    noise += std::pow(double(noisy.samples[i]) - clean.samples[i], 2);
+  }
+  CHECK(10.0 * std::log10(err / noise) < -6.0);
+  CHECK(frequency(Audio{16000, {cleaned.begin() + 18000, cleaned.begin() + 30000}}) ==
+        doctest::Approx(700.0).epsilon(0.02));
+  // Clean audio (silence around the tone) passes almost unchanged.
+  const auto same = denoise_mmse(clean.samples);
+  double diff = 0.0, power = 0.0;
+  for (std::size_t i = 0; i < same.size(); ++i) {
+    diff += std::pow(double(same[i]) - clean.samples[i], 2);
+    power += std::pow(double(clean.samples[i]), 2);
+  }
+  CHECK(10.0 * std::log10(diff / power) < -30.0);
+}
+
 TEST_CASE("the capture thread keeps utterances until asked, and gives up after the timeout") {
   std::mt19937 rng(11);
   auto quiet = [&](double seconds) { return hiss(seconds, rng); };
@@ -212,6 +244,23 @@ TEST_CASE("a pronunciation dictionary with a bad line is refused with file and l
   REQUIRE(good->size() == 1);
   CHECK((*good)[0].phones == "K AE R AH M B OW L AH");
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("extra decoder arguments are name/value pairs; other text is refused with a reason") {
+  auto ok = split_decoder_args(" -wip 0.2  -silprob 0.1 ");
+  REQUIRE(ok.ok());
+  CHECK(*ok == std::vector<std::string>{"-wip", "0.2", "-silprob", "0.1"});
+  CHECK(split_decoder_args("").ok());
+  auto odd = split_decoder_args("-wip");
+  REQUIRE_FALSE(odd.ok());
+  CHECK(odd.message().find("name/value pairs") != std::string::npos);
+  auto name = split_decoder_args("wip 0.2");
+  REQUIRE_FALSE(name.ok());
+  CHECK(name.message().find("'wip'") != std::string::npos);
+  // PocketSphinx itself refuses a name it does not know.
+  DecoderOptions o = decoder_options();
+  o.extra_args = {"-no_such_argument", "1"};
+  if (std::filesystem::exists(o.model_dir)) CHECK_FALSE(Decoder::create(o).ok());
 }
 
 TEST_CASE("PocketSphinx's own test utterance decodes as 'go forward ten meters' with its grammar") {
