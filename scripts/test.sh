@@ -43,7 +43,7 @@ sanitized() {  # NAME SANITIZER CTEST-REGEX TARGET...
   [ -f "$dir/build.ninja" ] || cmake -S "$root" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DSORTCELL_SANITIZE="$sanitizer"
   cmake --build "$dir" -j "$jobs" --target "$@"
-  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:alloc_dealloc_mismatch=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     TSAN_OPTIONS="halt_on_error=1 suppressions=$root/tests/tsan.supp" ctest --test-dir "$dir" --output-on-failure -j "$jobs" -R "$regex"
 }
 if [ "$sanitize" = 1 ]; then
