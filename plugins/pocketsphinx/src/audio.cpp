@@ -7,6 +7,7 @@
 #include <fstream>
 #include <numbers>
 #include <system_error>
+#include <unsupported/Eigen/FFT>
 
 namespace sortcell::speech {
 namespace {
@@ -35,30 +36,6 @@ void put32(std::string& out, std::uint32_t v) {
 void put16(std::string& out, std::uint16_t v) {
   out.push_back(char(v & 0xff));
   out.push_back(char(v >> 8));
-}
-
-// In-place radix-2 FFT of a power-of-two length; `inverse` without the 1/n.
-void fft(std::vector<std::complex<double>>& a, bool inverse) {
-  const std::size_t n = a.size();
-  for (std::size_t i = 1, j = 0; i < n; ++i) {
-    std::size_t bit = n >> 1;
-    for (; j & bit; bit >>= 1) j ^= bit;
-    j ^= bit;
-    if (i < j) std::swap(a[i], a[j]);
-  }
-  for (std::size_t len = 2; len <= n; len <<= 1) {
-    const double angle = 2.0 * std::numbers::pi / double(len) * (inverse ? 1.0 : -1.0);
-    const std::complex<double> step(std::cos(angle), std::sin(angle));
-    for (std::size_t i = 0; i < n; i += len) {
-      std::complex<double> w(1.0, 0.0);
-      for (std::size_t k = 0; k < len / 2; ++k) {
-        const auto u = a[i + k], v = a[i + k + len / 2] * w;
-        a[i + k] = u + v;
-        a[i + k + len / 2] = u - v;
-        w *= step;
-      }
-    }
-  }
 }
 
 // E1(x), the exponential integral, for x > 0.
@@ -243,12 +220,14 @@ std::vector<std::int16_t> denoise_mmse(const std::vector<std::int16_t>& samples,
     window[i] = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * double(i) / double(n));  // periodic
   const std::size_t frames = (x.size() - n) / hop + 1;
 
+  Eigen::FFT<double> fft;
+  fft.SetFlag(Eigen::FFT<double>::Unscaled);  // the overlap-add below divides by n
   std::vector<std::vector<std::complex<double>>> spectra(frames);
   std::vector<double> frame_power(frames, 0.0);
   for (std::size_t l = 0; l < frames; ++l) {
-    std::vector<std::complex<double>> a(n);
-    for (std::size_t i = 0; i < n; ++i) a[i] = x[l * hop + i] * window[i];
-    fft(a, false);
+    std::vector<std::complex<double>> in(n), a;
+    for (std::size_t i = 0; i < n; ++i) in[i] = x[l * hop + i] * window[i];
+    fft.fwd(a, in);
     a.resize(bins);
     for (const auto& y : a) frame_power[l] += std::norm(y);
     spectra[l] = std::move(a);
@@ -303,10 +282,10 @@ std::vector<std::int16_t> denoise_mmse(const std::vector<std::int16_t>& samples,
       y[k] *= gain;
       last_amp2[k] = std::norm(y[k]);
     }
-    std::vector<std::complex<double>> full(n);
-    for (std::size_t k = 0; k < bins; ++k) full[k] = y[k];
-    for (std::size_t k = bins; k < n; ++k) full[k] = std::conj(y[n - k]);
-    fft(full, true);
+    std::vector<std::complex<double>> spectrum(n), full;
+    for (std::size_t k = 0; k < bins; ++k) spectrum[k] = y[k];
+    for (std::size_t k = bins; k < n; ++k) spectrum[k] = std::conj(y[n - k]);
+    fft.inv(full, spectrum);
     for (std::size_t i = 0; i < n; ++i) {
       out[l * hop + i] += full[i].real() / double(n) * window[i];
       norm[l * hop + i] += window[i] * window[i];
