@@ -16,6 +16,7 @@ find_package(Threads REQUIRED)
 
 # The plugin's parts as a static library, so its tests reach them too.
 add_library(sortcell_speech_parts STATIC
+  src/accent.cpp
   src/audio.cpp
   src/capture.cpp
   src/decoder.cpp

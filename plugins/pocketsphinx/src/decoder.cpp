@@ -1,14 +1,18 @@
 #include "decoder.hpp"
 
 #include <pocketsphinx.h>
+#include <sphinxbase/fe.h>
 
 #include <algorithm>
 #include <cctype>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <utility>
+
+#include "accent.hpp"
 
 namespace sortcell::speech {
 namespace {
@@ -120,38 +124,41 @@ Result<std::vector<std::string>> split_decoder_args(const std::string& text) {
   return out;
 }
 
-Result<std::unique_ptr<Decoder>> Decoder::create(const DecoderOptions& o) {
-  for (const auto& [what, path] :
-       {std::pair{"acoustic model", o.model_dir}, std::pair{"dictionary", o.dictionary}})
-    if (!std::filesystem::exists(path))
-      return make_error(std::string(what) + " not found: " + path.string() +
-                        " (Debian package pocketsphinx-en-us)");
-  std::vector<Pronunciation> extra;
-  if (!o.extra_dictionary.empty()) {
-    auto read = read_dictionary(o.extra_dictionary);
-    if (!read) return read.error();
-    extra = std::move(*read);
+Result<std::vector<double>> parse_warps(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<double> out;
+  for (std::string token; in >> token;) {
+    std::size_t used = 0;
+    double w = 0.0;
+    try {
+      w = std::stod(token, &used);
+    } catch (const std::exception&) {
+    }
+    if (used != token.size() || !(w >= 0.7 && w <= 1.4))
+      return make_error("vtln '" + text + "': '" + token +
+                        "' is not a warp factor between 0.7 and 1.4");
+    out.push_back(w);
   }
+  if (out.empty()) return make_error("vtln '" + text + "': expected warp factors (1 for none)");
+  return out;
+}
 
-  std::unique_ptr<Decoder> d(new Decoder());
-  d->options_ = o;
-  const std::string hmm = o.model_dir.string(), dict = o.dictionary.string();
-  const std::string beam = number(o.beam), wbeam = number(o.word_beam),
-                    lw = number(o.language_weight);
+namespace {
+// The decoder's command line: argv[0] is a program name to the parser; the rest
+// are name/value pairs, the project's extra arguments last so that they win.
+std::vector<std::string> command_line(const DecoderOptions& o) {
   // Our own VAD cuts utterances: the decoder must see every frame it is given.
-  // argv[0] is a program name to the parser; the rest are name/value pairs,
-  // the project's extra arguments last so that they win.
   std::vector<std::string> args = {"sortcell",
                                    "-hmm",
-                                   hmm,
+                                   o.model_dir.string(),
                                    "-dict",
-                                   dict,
+                                   o.dictionary.string(),
                                    "-beam",
-                                   beam,
+                                   number(o.beam),
                                    "-wbeam",
-                                   wbeam,
+                                   number(o.word_beam),
                                    "-lw",
-                                   lw,
+                                   number(o.language_weight),
                                    "-remove_silence",
                                    "no",
                                    "-remove_noise",
@@ -169,14 +176,66 @@ Result<std::unique_ptr<Decoder>> Decoder::create(const DecoderOptions& o) {
       args.push_back(o.extra_args[i + 1]);
     }
   }
+  return args;
+}
+
+cmd_ln_t* parse(std::vector<std::string> args) {
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
-  d->config_ = cmd_ln_parse_r(nullptr, ps_args(), std::int32_t(argv.size()), argv.data(), TRUE);
+  return cmd_ln_parse_r(nullptr, ps_args(), std::int32_t(argv.size()), argv.data(), TRUE);
+}
+}  // namespace
+
+// A whole utterance's cepstra, as PocketSphinx's own full-utterance path makes
+// them. Each search gets a copy: the decoder normalises them in place.
+struct Decoder::Cepstra {
+  std::vector<mfcc_t> values;  // frame after frame
+  std::size_t width = 0;
+  Cepstra(fe_t* fe, const std::vector<std::int16_t>& samples)
+      : width(std::size_t(fe_get_output_size(fe))) {
+    const std::int16_t* data = samples.data();
+    std::size_t left = samples.size();
+    std::int32_t n = 0;
+    fe_process_frames(fe, nullptr, &left, nullptr, &n, nullptr);  // counts only
+    values.resize((std::size_t(n) + 1) * width);
+    std::vector<mfcc_t*> rows = this->rows();
+    fe_start_utt(fe);
+    fe_process_frames(fe, &data, &left, rows.data(), &n, nullptr);
+    std::int32_t tail = 0;
+    fe_end_utt(fe, rows[std::size_t(n)], &tail);
+    values.resize(std::size_t(n + tail) * width);
+  }
+  std::vector<mfcc_t*> rows() {
+    std::vector<mfcc_t*> out;
+    for (std::size_t i = 0; i < values.size(); i += width) out.push_back(values.data() + i);
+    return out;
+  }
+};
+
+Result<std::unique_ptr<Decoder>> Decoder::create(const DecoderOptions& o) {
+  for (const auto& [what, path] :
+       {std::pair{"acoustic model", o.model_dir}, std::pair{"dictionary", o.dictionary}})
+    if (!std::filesystem::exists(path))
+      return make_error(std::string(what) + " not found: " + path.string() +
+                        " (Debian package pocketsphinx-en-us)");
+  if (o.warps.empty()) return make_error("no VTLN warp factor given (1 for none)");
+  std::vector<Pronunciation> extra;
+  if (!o.extra_dictionary.empty()) {
+    auto read = read_dictionary(o.extra_dictionary);
+    if (!read) return read.error();
+    extra = std::move(*read);
+  }
+
+  std::unique_ptr<Decoder> d(new Decoder());
+  d->options_ = o;
+  const auto args = command_line(o);
+  d->config_ = parse(args);
   if (!d->config_)
     return make_error(
         "PocketSphinx refused its configuration (an unknown decoder argument or a bad value)");
   d->ps_ = ps_init(d->config_);
-  if (!d->ps_) return make_error("PocketSphinx could not load the model in " + hmm);
+  if (!d->ps_)
+    return make_error("PocketSphinx could not load the model in " + o.model_dir.string());
   for (std::size_t i = 0; i < extra.size(); ++i) {
     const bool last = i + 1 == extra.size();
     if (ps_add_word(d->ps_, extra[i].word.c_str(), extra[i].phones.c_str(), last) < 0)
@@ -184,10 +243,28 @@ Result<std::unique_ptr<Decoder>> Decoder::create(const DecoderOptions& o) {
                         extra[i].word + "' (" + extra[i].phones +
                         "): unknown phone for this acoustic model?");
   }
+  // One front end per warp, configured as ps_init configures its own: the
+  // command line, then the model's feat.params over it.
+  const auto feat_params = o.model_dir / "feat.params";
+  for (double w : o.warps) {
+    auto warped = args;
+    if (w != 1.0)
+      warped.insert(warped.end(), {"-warp_type", "inverse_linear", "-warp_params", number(w)});
+    FrontEnd f{w, nullptr, parse(warped)};
+    if (f.config && std::filesystem::exists(feat_params))
+      cmd_ln_parse_file_r(f.config, ps_args(), feat_params.c_str(), FALSE);
+    if (f.config) f.fe = fe_init_auto_r(f.config);
+    d->front_ends_.push_back(f);
+    if (!f.fe) return make_error("PocketSphinx refused the front end of warp " + number(w));
+  }
   return d;
 }
 
 Decoder::~Decoder() {
+  for (auto& f : front_ends_) {
+    if (f.fe) fe_free(f.fe);
+    if (f.config) cmd_ln_free_r(f.config);
+  }
   if (ps_) ps_free(ps_);
   if (config_) cmd_ln_free_r(config_);
 }
@@ -199,15 +276,37 @@ bool Decoder::knows(const std::string& word) const {
   return known;
 }
 
+// Pronunciations are alternates "word(2)", "word(3)" ... in the dictionary; the
+// grammar searches use them all.
+void Decoder::add_british_pronunciations(const std::set<std::string>& words) {
+  for (const auto& word : words) {
+    if (!british_done_.insert(word).second) continue;
+    std::vector<std::string> known;
+    for (char* p = ps_lookup_word(ps_, word.c_str()); p;) {
+      known.emplace_back(p);
+      ckd_free(p);
+      p = ps_lookup_word(ps_, (word + "(" + std::to_string(known.size() + 1) + ")").c_str());
+    }
+    for (std::size_t i = 0, n = known.size(); i < n; ++i) {
+      std::string british = british_pronunciation(word, known[i]);
+      if (std::find(known.begin(), known.end(), british) != known.end()) continue;
+      known.push_back(british);
+      const std::string name = word + "(" + std::to_string(known.size()) + ")";
+      ps_add_word(ps_, name.c_str(), british.c_str(), FALSE);
+    }
+  }
+}
+
 Status Decoder::set_grammar(const std::string& jsgf) {
   has_grammar_ = false;
+  // The reference loop: any sequence of the grammar's words and frequent English words.
+  std::set<std::string> words = grammar_words(jsgf);
+  words.insert(std::begin(kFillerWords), std::end(kFillerWords));
+  if (options_.british) add_british_pronunciations(words);
   if (ps_set_jsgf_string(ps_, kGrammarSearch, jsgf.c_str()) < 0)
     return make_error(
         "PocketSphinx refused the grammar (a word without pronunciation, or a "
         "JSGF syntax error)");
-  // The reference: any sequence of the grammar's words and frequent English words.
-  std::set<std::string> words = grammar_words(jsgf);
-  words.insert(std::begin(kFillerWords), std::end(kFillerWords));
   std::string loop = "#JSGF V1.0;\ngrammar loop;\npublic <loop> = <word>+;\n<word> = ";
   bool first = true;
   for (const auto& w : words) {
@@ -222,11 +321,14 @@ Status Decoder::set_grammar(const std::string& jsgf) {
   return {};
 }
 
-Result<double> Decoder::run(ps_decoder_s* ps, const std::vector<std::int16_t>& samples,
-                            Hypothesis* words,
+Result<double> Decoder::run(const char* search, const Cepstra& cepstra, Hypothesis* words,
                             const std::function<bool(const std::string&)>& accept) {
+  ps_decoder_t* ps = ps_;
+  if (ps_set_search(ps, search) < 0) return make_error(std::string(search) + " search lost");
   if (ps_start_utt(ps) < 0) return make_error("PocketSphinx could not start an utterance");
-  ps_process_raw(ps, samples.data(), samples.size(), FALSE, TRUE);
+  Cepstra copy = cepstra;
+  auto rows = copy.rows();
+  ps_process_cep(ps, rows.data(), int(rows.size()), FALSE, TRUE);
   ps_end_utt(ps);
   std::int32_t score = 0;
   const char* hyp = ps_get_hyp(ps, &score);
@@ -269,15 +371,29 @@ Result<Hypothesis> Decoder::decode(const std::vector<std::int16_t>& samples,
                                    const std::function<bool(const std::string&)>& accept) {
   if (!has_grammar_) return make_error("no grammar set");
   Hypothesis h;
-  if (ps_set_search(ps_, kGrammarSearch) < 0) return make_error("grammar search lost");
-  auto g = run(ps_, samples, &h, accept);
+  // With one warp the grammar goes first: when it hears no words, the word loop
+  // is not needed.
+  const FrontEnd* best = &front_ends_.front();
+  std::optional<double> best_loop;
+  if (front_ends_.size() > 1) {
+    for (const auto& f : front_ends_) {
+      auto loop = run(kLoopSearch, Cepstra(f.fe, samples), nullptr, accept);
+      if (!loop) return loop.error();
+      if (!best_loop || *loop > *best_loop) best_loop = *loop, best = &f;
+    }
+  }
+  const Cepstra cepstra(best->fe, samples);
+  h.warp = best->warp;
+  auto g = run(kGrammarSearch, cepstra, &h, accept);
   if (!g) return g.error();
   h.grammar_ascr = *g;
   if (h.text.empty()) return h;
-  if (ps_set_search(ps_, kLoopSearch) < 0) return make_error("word loop search lost");
-  auto loop = run(ps_, samples, nullptr, accept);
-  if (!loop) return loop.error();
-  h.loop_ascr = *loop;
+  if (!best_loop) {
+    auto loop = run(kLoopSearch, cepstra, nullptr, accept);
+    if (!loop) return loop.error();
+    best_loop = *loop;
+  }
+  h.loop_ascr = *best_loop;
   return h;
 }
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 
 struct ps_decoder_s;
 struct cmd_ln_s;
+struct fe_s;
 
 namespace sortcell::speech {
 
@@ -31,11 +33,21 @@ struct DecoderOptions {
   // More PocketSphinx arguments as name/value pairs ("-wip", "0.1", ...), applied
   // after the ones above; the decoder refuses unknown names or bad values.
   std::vector<std::string> extra_args;
+  // Vocal tract length normalisation: the front end's frequency axis is scaled
+  // by each factor in turn (PocketSphinx's inverse_linear warp) and the one whose
+  // features the free word loop fits best decodes the utterance. {1} = no search.
+  std::vector<double> warps = {1.0};
+  // Also hear British pronunciations of the grammar's and the word loop's words
+  // (accent.hpp), added to the dictionary as alternates.
+  bool british = true;
 };
 
 // Splits "-wip 0.1 -silprob 0.1" into name/value pairs; the message names what
 // is wrong (an odd count, a name without its leading '-').
 Result<std::vector<std::string>> split_decoder_args(const std::string& text);
+
+// Reads VTLN warp factors ("0.9 1 1.1"); the message names a bad one.
+Result<std::vector<double>> parse_warps(const std::string& text);
 
 struct Hypothesis {
   std::string text;           // best grammar path, empty when none
@@ -43,6 +55,7 @@ struct Hypothesis {
   int frames = 0;             // 10 ms frames decoded
   double grammar_ascr = 0.0;  // acoustic score per frame of the grammar path (log)
   double loop_ascr = 0.0;     // the same for the free word loop
+  double warp = 1.0;          // the VTLN factor the utterance was decoded with
   // How much worse the grammar's path fits than any sequence of words, per frame
   // (natural log). Both are word models, so a voice that fits the acoustic model
   // badly lowers both alike; speech outside the grammar raises the gap.
@@ -61,7 +74,8 @@ class Decoder {
   // Replaces the grammar (JSGF text) and the word loop of its words. The message
   // names the problem when it is refused.
   Status set_grammar(const std::string& jsgf);
-  // Decodes one utterance of 16 kHz samples with the grammar, then the word loop.
+  // Decodes one utterance of 16 kHz samples with the grammar, then the word loop
+  // (with several warps: the word loop at each, the grammar at the best).
   // `accept` picks the hypothesis: the best path when it accepts it, else the
   // first of the next n-best alternatives it accepts. The n-best search (A* over
   // the lattice) costs more than the decoding itself, so it runs only then.
@@ -69,14 +83,23 @@ class Decoder {
                             const std::function<bool(const std::string&)>& accept);
 
  private:
+  struct FrontEnd {  // PocketSphinx's feature extraction with one warp
+    double warp = 1.0;
+    fe_s* fe = nullptr;
+    cmd_ln_s* config = nullptr;
+  };
+  struct Cepstra;
   Decoder() = default;
-  Result<double> run(ps_decoder_s* ps, const std::vector<std::int16_t>& samples, Hypothesis* words,
+  void add_british_pronunciations(const std::set<std::string>& words);
+  Result<double> run(const char* search, const Cepstra& cepstra, Hypothesis* words,
                      const std::function<bool(const std::string&)>& accept);
 
   ps_decoder_s* ps_ = nullptr;  // two searches: the grammar and the word loop
   cmd_ln_s* config_ = nullptr;
+  std::vector<FrontEnd> front_ends_;  // one per warp
   DecoderOptions options_;
   bool has_grammar_ = false;
+  std::set<std::string> british_done_;  // words whose British variants are in the dictionary
 };
 
 // Reads a CMU-style dictionary ("WORD  PH1 PH2 ...", '#' comments) into

@@ -64,6 +64,12 @@ class PocketSphinxSpeech final : public SpeechIO {
         param_string("decoder_args", std::string(),
                      "more PocketSphinx arguments, name/value pairs (e.g. '-wip 0.1 -silprob "
                      "0.1'); they win over the settings above"),
+        param_string("vtln", "1",
+                     "vocal tract length normalisation: frequency warp factors tried on each "
+                     "utterance (e.g. '0.9 1 1.1 1.2'), the best fitting one decodes; 1 for none"),
+        param_bool("british", true,
+                   "also hear British pronunciations of the grammar's words (no R after a "
+                   "vowel, the vowels of box and basket), derived from the dictionary's"),
         param_int("nbest", 10, 1, 100, "hypotheses checked against the parser"),
         param_double("timeout", 8.0, 0.5, 3600.0,
                      "seconds of audio without speech before listen() reports silence"),
@@ -101,6 +107,10 @@ class PocketSphinxSpeech final : public SpeechIO {
     auto extra = speech::split_decoder_args(p.get_string("decoder_args"));
     if (!extra) return extra.error();
     d.extra_args = std::move(*extra);
+    auto warps = speech::parse_warps(p.get_string("vtln"));
+    if (!warps) return warps.error();
+    d.warps = std::move(*warps);
+    d.british = p.get_bool("british");
     if (!std::filesystem::exists(d.extra_dictionary)) {
       log().warn("no extra dictionary at {}; words missing from the dictionary stay unheard",
                  d.extra_dictionary.string());

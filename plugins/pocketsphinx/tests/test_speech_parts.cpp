@@ -10,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "accent.hpp"
 #include "audio.hpp"
 #include "capture.hpp"
 #include "decoder.hpp"
@@ -290,6 +291,58 @@ TEST_CASE("PocketSphinx's own test utterance decodes as 'go forward ten meters' 
   REQUIRE(other.ok());
   CHECK(other->text == "go forward ten meters");
   CHECK(other->accepted.find("forward") == std::string::npos);
+  // The same audio again gives the same scores: nothing carries over.
+  CHECK(other->grammar_ascr == doctest::Approx(h->grammar_ascr).epsilon(1e-9));
+  CHECK(other->loop_ascr == doctest::Approx(h->loop_ascr).epsilon(1e-9));
+
+  // Each search gets its own copy of the features (PocketSphinx normalises them
+  // in place): a search over reused features would score differently.
+  DecoderOptions twice = decoder_options();
+  twice.warps = {1.0, 1.0};  // the word loop twice, then the grammar, on fresh features
+  auto fresh = Decoder::create(twice);
+  REQUIRE(fresh.ok());
+  REQUIRE((*fresh)->set_grammar(jsgf.str()).ok());
+  auto f = (*fresh)->decode(audio->samples, [](const std::string&) { return true; });
+  REQUIRE(f.ok());
+  CHECK(f->grammar_ascr == doctest::Approx(h->grammar_ascr).epsilon(1e-9));
+  CHECK(f->loop_ascr == doctest::Approx(h->loop_ascr).epsilon(1e-9));
+
+  // With VTLN the words stay; the warp is one of those offered.
+  DecoderOptions warped = decoder_options();
+  warped.warps = {0.9, 1.0, 1.1};
+  auto vtln = Decoder::create(warped);
+  REQUIRE(vtln.ok());
+  REQUIRE((*vtln)->set_grammar(jsgf.str()).ok());
+  auto w = (*vtln)->decode(audio->samples, [](const std::string&) { return true; });
+  REQUIRE(w.ok());
+  CHECK(w->text == "go forward ten meters");
+  CHECK((w->warp == 0.9 || w->warp == 1.0 || w->warp == 1.1));
+  CHECK(w->loop_ascr >= h->loop_ascr - 1e-9);  // 1.0 was among them
+}
+
+TEST_CASE("VTLN warp factors are numbers between 0.7 and 1.4; other text is refused") {
+  auto ok = parse_warps(" 0.9 1  1.1 ");
+  REQUIRE(ok.ok());
+  CHECK(*ok == std::vector<double>{0.9, 1.0, 1.1});
+  for (const char* bad : {"", "1 x", "1.5", "0.5", "1.1a"}) {
+    auto refused = parse_warps(bad);
+    CHECK_FALSE(refused.ok());
+  }
+  CHECK(parse_warps("1 2").message().find("'2'") != std::string::npos);
+}
+
+TEST_CASE("British pronunciations: no R after a vowel, AO in box, AA in basket") {
+  CHECK(british_pronunciation("basket", "B AE S K AH T") == "B AA S K AH T");
+  CHECK(british_pronunciation("after", "AE F T ER") == "AA F T AH");
+  CHECK(british_pronunciation("box", "B AA K S") == "B AO K S");
+  CHECK(british_pronunciation("corner", "K AO R N ER") == "K AO N AH");
+  CHECK(british_pronunciation("pear", "P EH R") == "P EH AH");
+  // A stressed first ER keeps its vowel; an R before a vowel stays.
+  CHECK(british_pronunciation("first", "F ER S T") == "F ER S T");
+  CHECK(british_pronunciation("orange", "AO R AH N JH") == "AO R AH N JH");
+  CHECK(british_pronunciation("apple", "AE P AH L") == "AE P AH L");
+  // The LOT vowel only where the spelling has o and no a.
+  CHECK(british_pronunciation("carton", "K AA R T AH N") == "K AA T AH N");
 }
 
 TEST_CASE("espeak-ng speaks English and Mandarin without an audio device") {
