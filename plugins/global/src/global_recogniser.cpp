@@ -45,6 +45,13 @@ void for_each_index(std::size_t n, int threads, const Work& work) {
   run();
 }
 
+// Where a named object's model stands: robot point = pose * (scale * model point).
+struct Placement {
+  int model = -1;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  double scale = 1.0;
+};
+
 struct Candidate {
   Match match;
   std::vector<Match> alternatives;  // the nearest views, nearest first (match among them)
@@ -100,6 +107,9 @@ class GlobalRecogniser final : public Recogniser {
         param_double("icp_max_distance", 0.01, 0.001, 0.1, "ICP correspondence distance (m)"),
         param_double("icp_min_inliers", 0.6, 0.0, 1.0,
                      "refined objects with fewer cluster points near the model are unknown"),
+        param_double("icp_max_rms", 0.0035, 0.0, 0.1,
+                     "refined objects whose inliers lie farther from the model (RMS, m) are "
+                     "unknown: a box or can fitted by a fruit model; 0 = no check"),
         param_double("free_space_tolerance", 0.01, 0.001, 0.1,
                      "a fitted model point is contradicted where the sensor saw this far behind "
                      "it (m)"),
@@ -112,9 +122,22 @@ class GlobalRecogniser final : public Recogniser {
                      "local-feature pipeline for clusters no view explains (piles, fruit on "
                      "fruit); none = report them unknown",
                      {"none", "cshot", "fpfh"}),
-        param_double("fallback_min_support", 0.2, 0.0, 1.0,
+        param_double("fallback_min_support", 0.15, 0.0, 1.0,
                      "share of a cluster's free points one fallback object must explain (one "
                      "fruit of a pile of three explains about a third)"),
+        param_double("fallback_icp_distance", 0.008, 0.002, 0.05,
+                     "correspondence distance of the fallback's ICP refinement (m): shorter than "
+                     "the cshot recogniser's 12 mm, so a fit is not pulled onto a touching fruit"),
+        param_double("fallback_max_rmse", 0.003, 0.0, 0.1,
+                     "fallback objects whose supporting points lie farther from the model (RMS, "
+                     "m) are refused: a fruit fitted into a box, can or disc; 0 = no check"),
+        param_int("explain_rounds", 1, 0, 4,
+                  "after the fallback named objects in a cluster, its points no object explains "
+                  "are clustered and recognised again (views, then fallback) this many times; 0 = "
+                  "off"),
+        param_double("explain_distance", 0.01, 0.001, 0.05,
+                     "a cluster point within this of a named object's model surface is explained "
+                     "by it (m)"),
         param_int("threads", 2, 1, 64,
                   "threads that fit the clusters' poses and run the fallback, one cluster each"),
         param_int("seed", 42, 0, 1 << 30, "RANSAC seed"),
@@ -139,11 +162,15 @@ class GlobalRecogniser final : public Recogniser {
     max_distance_ = p.get_double("max_match_distance");
     max_split_ = static_cast<int>(p.get_int("max_split"));
     threads_ = static_cast<int>(p.get_int("threads"));
+    explain_rounds_ = static_cast<int>(p.get_int("explain_rounds"));
+    fallback_max_rmse_ = p.get_double("fallback_max_rmse");
+    explain_distance_ = p.get_double("explain_distance");
     icp_mode_ = p.get_string("icp");
     icp_.iterations = static_cast<int>(p.get_int("icp_iterations"));
     icp_points_ = static_cast<std::size_t>(p.get_int("icp_points"));
     icp_.max_distance = p.get_double("icp_max_distance");
     icp_min_inliers_ = p.get_double("icp_min_inliers");
+    icp_max_rms_ = p.get_double("icp_max_rms");
     free_space_tolerance_ = p.get_double("free_space_tolerance");
     free_space_margin_ = p.get_double("free_space_margin");
     max_free_space_violation_ = p.get_double("max_free_space_violation");
@@ -180,7 +207,8 @@ class GlobalRecogniser final : public Recogniser {
     views_ = std::move(*built);
     log().info("{} model views ready in {:.0f} ms{}", views_.size(), ms_since(t0),
                views_.loaded_from_cache() ? " (cache)" : "");
-    return configure_fallback(p.get_string("fallback"), p.get_double("fallback_min_support"), ctx);
+    return configure_fallback(p.get_string("fallback"), p.get_double("fallback_min_support"),
+                              p.get_double("fallback_icp_distance"), ctx);
   }
 
   Result<Recognition> do_recognise(const Frame& frame) override {
@@ -239,15 +267,13 @@ class GlobalRecogniser final : public Recogniser {
     if (fallback_) {
       std::vector<std::vector<SceneObject>> local(unexplained.size());
       for_each_index(unexplained.size(), threads_, [&](std::size_t i) {
-        if (!context().stopping())
-          local[i] = recognise_locally(*cloud, *unexplained[i], table, frame);
+        if (!context().stopping()) local[i] = explain(*cloud, *unexplained[i], table, frame, 0);
       });
-      for (std::size_t i = 0; i < unexplained.size(); ++i) {
-        if (local[i].empty()) local[i].push_back(describe_unknown(*cloud, *unexplained[i], table));
-        for (auto& o : local[i]) out.objects.push_back(std::move(o));
-      }
+      for (auto& objects : local)
+        for (auto& o : objects) out.objects.push_back(std::move(o));
       stage("fallback");
     }
+    drop_interpenetrating(out.objects);
     int id = 1;
     for (auto& o : out.objects) o.id = id++;
     return out;
@@ -356,8 +382,9 @@ class GlobalRecogniser final : public Recogniser {
     return label;
   }
 
+  // `placed` (when given) receives where the named object's model stands.
   SceneObject describe(const Cloud& cloud, const Candidate& c, const TableFrame& table,
-                       const Frame& frame) const {
+                       const Frame& frame, Placement* placed = nullptr) const {
     const Measurement& m = c.measurement;
     auto unknown = [&] { return describe_unknown(cloud, c, table); };
     SceneObject o;
@@ -453,9 +480,9 @@ class GlobalRecogniser final : public Recogniser {
         const double violation = free_space_violation(frame, table, v.model, refined, s);
         log().debug("start {} of {} (screened {:.4f}): inliers {:.3f}, free-space violation {:.3f}",
                     k + 1, ranked.size(), ranked[k].first, r.inlier_fraction, violation);
-        if (k == 0 || passes(r.inlier_fraction, violation))
+        if (k == 0 || passes(r.inlier_fraction, violation, s * r.rms))
           pose = refined, inliers = r.inlier_fraction, violated = violation, rms = s * r.rms;
-        if (passes(inliers, violated)) break;
+        if (passes(inliers, violated, rms)) break;
       }
       o.extra["icp_inliers"] = std::to_string(inliers);
       o.extra["icp_rms"] = std::to_string(rms);
@@ -463,7 +490,7 @@ class GlobalRecogniser final : public Recogniser {
       violated = free_space_violation(frame, table, v.model, pose, s);
     }
     o.extra["free_space_violation"] = std::to_string(violated);
-    if (!passes(inliers, violated)) return unknown();
+    if (!passes(inliers, violated, rms)) return unknown();
 
     o.category = model.category;
     o.name = model.name;
@@ -475,6 +502,7 @@ class GlobalRecogniser final : public Recogniser {
     o.pose.translation() = pose * (s * model.box_centre);
     o.confidence = std::clamp(1.0 - c.match.distance / max_distance_, 0.0, 1.0);
     o.extra["match_distance"] = std::to_string(c.match.distance);
+    if (placed) *placed = {v.model, pose, s};
     return o;
   }
 
@@ -496,7 +524,8 @@ class GlobalRecogniser final : public Recogniser {
   // The local-feature pipeline on one cluster's points alone (no crop, no plane, one
   // region): it fits several models to a pile where one view cannot describe it. Its
   // detections pass the same free-space check as the views' fits.
-  Status configure_fallback(const std::string& kind, double min_support, const Context& ctx) {
+  Status configure_fallback(const std::string& kind, double min_support, double icp_distance,
+                            const Context& ctx) {
     fallback_.reset();
     if (kind == "none") return {};
     namespace lf = sortcell::localfeatures;
@@ -509,6 +538,9 @@ class GlobalRecogniser final : public Recogniser {
     o.estimate_scale = true;
     o.max_instances = 8;  // a row of touching fruit holds more than a pile's four
     o.min_support = min_support;
+    // In a pile the neighbours' surfaces lie within the pipeline's 12 mm reach and pull
+    // its refinement off the fruit (a good coarse fit ended explaining nothing).
+    o.icp_max_distance = icp_distance;
     o.min_scale = min_scale_;
     o.max_scale = max_scale_;
     std::vector<lf::Model> models;
@@ -522,7 +554,8 @@ class GlobalRecogniser final : public Recogniser {
   }
 
   std::vector<SceneObject> recognise_locally(const Cloud& cloud, const Candidate& c,
-                                             const TableFrame& table, const Frame& frame) const {
+                                             const TableFrame& table, const Frame& frame,
+                                             std::vector<Placement>& placed) const {
     const Cloud::Ptr region = pp::extract(cloud, c.indices);
     auto out = fallback_->run(*region, table.camera, cell_);
     if (!out) {
@@ -533,17 +566,93 @@ class GlobalRecogniser final : public Recogniser {
     for (const auto& d : out->detections) {
       const int model = static_cast<int>(d.model);
       const double violation = free_space_violation(frame, table, model, d.pose, d.scale);
-      if (!passes(1.0, violation)) {
-        log().debug("fallback's {} refused: free-space violation {:.3f}", views_.model(model).id,
-                    violation);
+      // Its rmse is over the points within the pipeline's verify distance: the same
+      // residual test as the views' fits, on that shorter reach.
+      if (!passes(1.0, violation, 0.0) || (fallback_max_rmse_ > 0 && d.rmse > fallback_max_rmse_)) {
+        log().debug("fallback's {} refused: free-space violation {:.3f}, rmse {:.4f}",
+                    views_.model(model).id, violation, d.rmse);
         continue;
       }
       SceneObject o = sortcell::localfeatures::to_scene_object(d, views_.model(model));
       o.extra["free_space_violation"] = std::to_string(violation);
       o.extra["recognised_by"] = "fallback";
       objects.push_back(std::move(o));
+      placed.push_back({model, d.pose, d.scale});
     }
     return objects;
+  }
+
+  // A cluster the views left unknown: the fallback's objects, then what they leave
+  // unexplained. The fallback takes one object at a time and stops at the first
+  // that fails its checks (and one refused here by free space still claimed its
+  // points there), so a fruit beside those found is often left over; once the found
+  // objects' points are removed it is a cluster of its own, which the views (or the
+  // fallback, on these points alone) can name. Never empty: what nothing explains
+  // is one unknown object.
+  std::vector<SceneObject> explain(const Cloud& cloud, const Candidate& c, const TableFrame& table,
+                                   const Frame& frame, int round) const {
+    std::vector<Placement> placed;
+    std::vector<SceneObject> objects = recognise_locally(cloud, c, table, frame, placed);
+    if (objects.empty()) return {describe_unknown(cloud, c, table)};
+    if (round >= explain_rounds_) return objects;
+    for (const auto& part : pp::cluster(cloud, unexplained(cloud, c.indices, placed), cluster_)) {
+      const Candidate rest = match(cloud, part, table);
+      SceneObject o = describe(cloud, rest, table, frame);
+      if (o.name != "unknown") {
+        o.extra["recognised_by"] = "explain";
+        objects.push_back(std::move(o));
+        continue;
+      }
+      for (auto& more : explain(cloud, rest, table, frame, round + 1))
+        objects.push_back(std::move(more));
+    }
+    return objects;
+  }
+
+  // The points farther than `explain_distance` from every placed model's surface.
+  pp::Indices unexplained(const Cloud& cloud, const pp::Indices& indices,
+                          const std::vector<Placement>& placed) const {
+    std::vector<bool> explained(indices.size(), false);
+    std::vector<float> queries;
+    for (const Placement& p : placed) {
+      const Eigen::Isometry3d to_model = p.pose.inverse();
+      queries.clear();
+      for (int i : indices) {
+        const Eigen::Vector3f q =
+            ((to_model * cloud[i].getVector3fMap().cast<double>()) / p.scale).cast<float>();
+        queries.insert(queries.end(), {q.x(), q.y(), q.z()});
+      }
+      const std::vector<float> d2 = views_.aligner(p.model).squared_distances(std::move(queries));
+      const double max2 = std::pow(explain_distance_ / p.scale, 2);
+      for (std::size_t k = 0; k < indices.size(); ++k) explained[k] = explained[k] || d2[k] <= max2;
+    }
+    pp::Indices rest;
+    for (std::size_t k = 0; k < indices.size(); ++k)
+      if (!explained[k]) rest.push_back(indices[k]);
+    return rest;
+  }
+
+  // Two solid objects cannot share space: a named object whose centre lies inside an
+  // earlier one's inscribed ball (half its smallest extent) or the reverse is a second
+  // explanation of the same fruit (a leftover fringe fitted by a small model, a fruit
+  // seen as two clusters) and is dropped. Objects come in a fixed order (clusters by
+  // size; the views' before the fallback's), so the result is deterministic.
+  void drop_interpenetrating(std::vector<SceneObject>& objects) const {
+    std::vector<SceneObject> kept;
+    for (auto& o : objects) {
+      const bool inside =
+          o.name != "unknown" && std::any_of(kept.begin(), kept.end(), [&](const SceneObject& k) {
+            const double r = 0.5 * std::min(k.extents.minCoeff(), o.extents.minCoeff());
+            return k.name != "unknown" && (k.pose.translation() - o.pose.translation()).norm() < r;
+          });
+      if (inside) {
+        log().debug("{} at ({:.3f}, {:.3f}, {:.3f}) inside an earlier object: dropped", o.name,
+                    o.pose.translation().x(), o.pose.translation().y(), o.pose.translation().z());
+        continue;
+      }
+      kept.push_back(std::move(o));
+    }
+    objects = std::move(kept);
   }
 
   // The direction (in the measurement's lateral-depth plane) of the cluster's longest
@@ -566,8 +675,11 @@ class GlobalRecogniser final : public Recogniser {
     return std::atan2(major.y(), major.x());
   }
 
-  bool passes(double icp_inliers, double free_space_violation) const {
-    return icp_inliers >= icp_min_inliers_ &&
+  // rms: of the fit's inliers (m). A fruit model fitted to a fruit leaves about the
+  // sensor's noise; fitted to a box or a can, whose faces and edges it cannot follow,
+  // its inliers spread over the whole correspondence distance.
+  bool passes(double icp_inliers, double free_space_violation, double rms) const {
+    return icp_inliers >= icp_min_inliers_ && !(icp_max_rms_ > 0 && rms > icp_max_rms_) &&
            !(max_free_space_violation_ > 0 && free_space_violation > max_free_space_violation_);
   }
 
@@ -659,13 +771,16 @@ class GlobalRecogniser final : public Recogniser {
   ViewLibrary views_;
   bool crop_ = true;
   double plane_max_offset_ = 0.05, max_height_ = 0.3, min_height_ = 0.006;
-  double icp_min_inliers_ = 0.6;
+  double icp_min_inliers_ = 0.6, icp_max_rms_ = 0.0035;
   double free_space_tolerance_ = 0.01, free_space_margin_ = 0.005;
   double max_free_space_violation_ = 0.15;
   std::size_t icp_points_ = 100;
   double max_distance_ = 2.5, min_scale_ = 0.8, max_scale_ = 1.2;
   int max_split_ = 1;
   int threads_ = 2;
+  int explain_rounds_ = 1;
+  double fallback_max_rmse_ = 0.003;
+  double explain_distance_ = 0.01;
 };
 
 }  // namespace sortcell::global

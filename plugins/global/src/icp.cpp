@@ -75,4 +75,11 @@ IcpResult ModelAligner::align(const Cloud& source, const IcpOptions& options) co
   return result;
 }
 
+std::vector<float> ModelAligner::squared_distances(std::vector<float> points) const {
+  std::vector<int> nn;
+  std::vector<float> d2;
+  impl_->index.nearest(points, nn, d2);
+  return d2;
+}
+
 }  // namespace sortcell::global

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <vector>
 
 #include "sortcell/types.hpp"
 
@@ -33,6 +34,9 @@ class ModelAligner {
 
   // Aligns `source` (already roughly in the model frame) to the model.
   IcpResult align(const Cloud& source, const IcpOptions& options) const;
+
+  // Squared distance from each point (x, y, z, ...; model frame, finite) to the model.
+  std::vector<float> squared_distances(std::vector<float> points) const;
 
  private:
   struct Impl;

@@ -148,11 +148,11 @@ TEST_CASE("a flat object of the model's colour and footprint is unknown: free sp
   using namespace sortcell::conformance;
   auto lib = open_library(GlobalTraits::library());
   TestEnvironment env;
-  // Sizes nearly ignored (size_sigma 1): only the free-space check can tell a red
-  // disc 3 cm high from the 7.2 cm red ball, whose fitted top would stand where the
-  // camera sees the table.
-  const std::string params =
-      "{models: '" + test_model_library().string() + "', views: 24, size_sigma: 1.0";
+  // Sizes nearly ignored (size_sigma 1) and no residual checks: only the free-space
+  // check can tell a red disc 3 cm high from the 7.2 cm red ball, whose fitted top
+  // would stand where the camera sees the table.
+  const std::string params = "{models: '" + test_model_library().string() +
+                             "', views: 24, size_sigma: 1.0, icp_max_rms: 0, fallback_max_rmse: 0";
   auto unchecked = configured<Recogniser>(*lib, env, params + ", max_free_space_violation: 0}");
   auto checked = configured<Recogniser>(*lib, env, params + "}");
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
@@ -211,4 +211,111 @@ TEST_CASE("a ball resting on another: the views name one at most, the fallback b
     CHECK(d < 0.01);
   }
   CHECK(by_fallback >= 1);
+}
+
+namespace {
+
+// The surface of a box (sides a x b x c, bottom at z = 0) in one colour, evenly sampled.
+sortcell::Cloud::Ptr box(double a, double b, double c, std::uint8_t r, std::uint8_t g,
+                         std::uint8_t bl) {
+  auto cloud = std::make_shared<sortcell::Cloud>();
+  const double step = 0.001;
+  auto face = [&](const Eigen::Vector3d& origin, const Eigen::Vector3d& u,
+                  const Eigen::Vector3d& v) {
+    for (double s = 0; s <= u.norm(); s += step)
+      for (double t = 0; t <= v.norm(); t += step) {
+        pcl::PointXYZRGBA p;
+        p.getVector3fMap() = (origin + s * u.normalized() + t * v.normalized()).cast<float>();
+        p.r = r, p.g = g, p.b = bl, p.a = 255;
+        cloud->push_back(p);
+      }
+  };
+  const Eigen::Vector3d o(-a / 2, -b / 2, 0), x(a, 0, 0), y(0, b, 0), z(0, 0, c);
+  face(o, x, y), face(o + z, x, y), face(o, x, z), face(o + y, x, z), face(o, y, z),
+      face(o + x, y, z);
+  return cloud;
+}
+
+}  // namespace
+
+TEST_CASE("a box of the model's colour and size is not named: the fit's residual") {
+  using namespace sortcell;
+  using namespace sortcell::conformance;
+  auto lib = open_library(GlobalTraits::library());
+  TestEnvironment env;
+  // Sizes nearly ignored and no free-space check: only the residual of the fitted
+  // ball tells a red box from the red ball.
+  const std::string params = "{models: '" + test_model_library().string() +
+                             "', views: 24, size_sigma: 1.0, max_free_space_violation: 0";
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0.55, 0.05, 0.0);
+  pose.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  auto red_box = box(0.065, 0.065, 0.065, 200, 30, 30);
+  const Frame frame = make_frame(render_frame(red_box.get(), pose, true), "box");
+  for (const char* fallback : {"none", "cshot"}) {
+    CAPTURE(fallback);
+    const std::string these = params + ", fallback: " + fallback;
+    auto unchecked =
+        configured<Recogniser>(*lib, env, these + ", icp_max_rms: 0, fallback_max_rmse: 0}");
+    auto checked = configured<Recogniser>(*lib, env, these + "}");
+    auto without = unchecked->recognise(frame);
+    REQUIRE(without.ok());
+    REQUIRE(named(*without).size() == 1);  // the test has teeth: without it the box is an apple
+    CHECK(named(*without)[0].name == "apple");
+    auto with = checked->recognise(frame);
+    REQUIRE(with.ok());
+    CHECK(named(*with).empty());
+    CHECK(with->objects.size() == 1);  // still reported, as unknown
+    // The ball itself passes.
+    auto ball =
+        checked->recognise(make_frame(render_frame(test_apple().get(), pose, true), "ball"));
+    REQUIRE(ball.ok());
+    REQUIRE(named(*ball).size() == 1);
+    CHECK(named(*ball)[0].name == "apple");
+  }
+}
+
+TEST_CASE("what the fallback's objects leave unexplained is recognised again") {
+  using namespace sortcell;
+  using namespace sortcell::conformance;
+  auto lib = open_library(GlobalTraits::library());
+  TestEnvironment env;
+  const std::string params = "{models: '" + test_model_library().string() + "', views: 24";
+  auto once = configured<Recogniser>(*lib, env, params + ", explain_rounds: 0}");
+  auto again = configured<Recogniser>(*lib, env, params + "}");
+  // Ball, rod, ball in a row, touching: one cluster no view describes.
+  const auto apple = test_apple();
+  const auto banana = test_banana();
+  const std::vector<std::pair<const Cloud*, Eigen::Vector3d>> row{{apple.get(), {0.55, 0.0, 0}},
+                                                                  {banana.get(), {0.55, 0.06, 0}},
+                                                                  {apple.get(), {0.55, 0.12, 0}}};
+  Cloud all;
+  for (const auto& [model, at] : row)
+    for (auto p : *model) {
+      p.getVector3fMap() += at.cast<float>();
+      all.push_back(p);
+    }
+  const Frame frame = make_frame(render_frame(&all, Eigen::Isometry3d::Identity(), true), "row");
+  auto first = once->recognise(frame);
+  REQUIRE(first.ok());
+  CHECK(named(*first).size() < 3);  // the test has teeth: the fallback alone misses some
+  auto result = again->recognise(frame);
+  REQUIRE(result.ok());
+  const auto objects = named(*result);
+  REQUIRE(objects.size() == 3);
+  int apples = 0, explained = 0;
+  for (const auto& o : objects) {
+    apples += o.name == "apple";
+    explained += o.extra.count("recognised_by") && o.extra.at("recognised_by") == "explain";
+    const Eigen::Vector3d box =
+        o.name == "apple" ? Eigen::Vector3d(0, 0, 0.036) : Eigen::Vector3d(0, 0, 0.02);
+    double d = 1;
+    for (const auto& [model, at] : row)
+      if ((model == apple.get()) == (o.name == "apple"))
+        d = std::min(d, (o.pose.translation() - (at + box)).norm());
+    INFO(o.name << " found at " << o.pose.translation().transpose());
+    CHECK(d < 0.02);
+  }
+  CHECK(apples == 2);
+  CHECK(explained >= 1);
 }
