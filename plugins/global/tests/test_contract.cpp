@@ -41,6 +41,25 @@ struct GlobalTraits {
   static double position_tolerance() { return 0.005; }
 };
 
+// `unchecked` names the red object in `frame` an apple (the test has teeth);
+// `checked` reports it only as unknown, and still names the red ball at `pose`.
+void check_refused(sortcell::Recogniser& unchecked, sortcell::Recogniser& checked,
+                   const sortcell::Frame& frame, const Eigen::Isometry3d& pose) {
+  using namespace sortcell::conformance;
+  auto without = unchecked.recognise(frame);
+  REQUIRE(without.ok());
+  REQUIRE(named(*without).size() == 1);
+  CHECK(named(*without)[0].name == "apple");
+  auto with = checked.recognise(frame);
+  REQUIRE(with.ok());
+  CHECK(named(*with).empty());
+  CHECK(with->objects.size() == 1);  // still reported, as unknown
+  auto ball = checked.recognise(make_frame(render_frame(test_apple().get(), pose, true), "ball"));
+  REQUIRE(ball.ok());
+  REQUIRE(named(*ball).size() == 1);
+  CHECK(named(*ball)[0].name == "apple");
+}
+
 }  // namespace
 
 TEST_CASE_TEMPLATE_INVOKE(sortcell_plugin_contract, GlobalTraits);
@@ -159,19 +178,7 @@ TEST_CASE("a flat object of the model's colour and footprint is unknown: free sp
   pose.translation() = Eigen::Vector3d(0.55, 0.05, 0.0);
   auto disc = ellipsoid(0.04, 0.04, 0.015, 200, 30, 30);
   const Frame frame = make_frame(render_frame(disc.get(), pose, true), "disc");
-  auto without = unchecked->recognise(frame);
-  REQUIRE(without.ok());
-  REQUIRE(named(*without).size() == 1);  // the test has teeth: size and colour alone say apple
-  CHECK(named(*without)[0].name == "apple");
-  auto with = checked->recognise(frame);
-  REQUIRE(with.ok());
-  CHECK(named(*with).empty());
-  CHECK(with->objects.size() == 1);  // still reported, as unknown
-  // The ball itself passes the check.
-  auto ball = checked->recognise(make_frame(render_frame(test_apple().get(), pose, true), "ball"));
-  REQUIRE(ball.ok());
-  REQUIRE(named(*ball).size() == 1);
-  CHECK(named(*ball)[0].name == "apple");
+  check_refused(*unchecked, *checked, frame, pose);  // size and colour alone say apple
 }
 
 TEST_CASE("a ball resting on another: the views name one at most, the fallback both") {
@@ -258,20 +265,7 @@ TEST_CASE("a box of the model's colour and size is not named: the fit's residual
     auto unchecked =
         configured<Recogniser>(*lib, env, these + ", icp_max_rms: 0, fallback_max_rmse: 0}");
     auto checked = configured<Recogniser>(*lib, env, these + "}");
-    auto without = unchecked->recognise(frame);
-    REQUIRE(without.ok());
-    REQUIRE(named(*without).size() == 1);  // the test has teeth: without it the box is an apple
-    CHECK(named(*without)[0].name == "apple");
-    auto with = checked->recognise(frame);
-    REQUIRE(with.ok());
-    CHECK(named(*with).empty());
-    CHECK(with->objects.size() == 1);  // still reported, as unknown
-    // The ball itself passes.
-    auto ball =
-        checked->recognise(make_frame(render_frame(test_apple().get(), pose, true), "ball"));
-    REQUIRE(ball.ok());
-    REQUIRE(named(*ball).size() == 1);
-    CHECK(named(*ball)[0].name == "apple");
+    check_refused(*unchecked, *checked, frame, pose);  // without the tests the box is an apple
   }
 }
 
