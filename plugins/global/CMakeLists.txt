@@ -6,6 +6,7 @@ sortcell_add_plugin(global
     src/features.cpp
     src/descriptors.cpp
     src/icp.cpp
+    src/nearest_grid.cpp
   LIBRARIES sortcell::perception sortcell::scene sortcell::localfeatures pcl_features pcl_filters pcl_kdtree pcl_search lz4)
 
 if(SORTCELL_BUILD_TESTS)

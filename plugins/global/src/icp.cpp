@@ -2,15 +2,54 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <mutex>
 
+#include "nearest_grid.hpp"
 #include "sortcell/perception/point_index.hpp"
 
 namespace sortcell::global {
 
+namespace {
+
+// The grid's cells and how far from the surface they are listed (model frame, m): most
+// correspondence searches lie within a few millimetres of it (D: 5 mm saved 1.3 ms of
+// CPU per scene, 8 mm 2 ms at 6.6 MB for the fruit library, 12 mm no more at 8.4 MB).
+constexpr float kGridCell = 0.002f;
+constexpr float kGridBand = 0.008f;
+
+}  // namespace
+
 struct ModelAligner::Impl {
   Cloud::ConstPtr model;
-  perception::PointIndex index;  // one batched search per ICP iteration
+  perception::PointIndex index;  // for the queries the grid does not cover
+  // Built on the model's first fit, not at start-up (about 75 ms a fruit model):
+  // start-up stays short, and models that never appear cost nothing.
+  mutable std::once_flag grid_built;
+  mutable NearestGrid grid;
+
+  // PointIndex::nearest, the grid first.
+  void nearest(std::vector<float>& queries, std::vector<int>& nn, std::vector<float>& d2) const;
 };
+
+void ModelAligner::Impl::nearest(std::vector<float>& queries, std::vector<int>& nn,
+                                 std::vector<float>& d2) const {
+  std::call_once(grid_built, [this] { grid = NearestGrid(*model, kGridCell, kGridBand); });
+  const std::size_t n = queries.size() / 3;
+  nn.resize(n), d2.resize(n);
+  std::vector<float> rest;
+  std::vector<std::size_t> at;
+  for (std::size_t i = 0; i < n; ++i) {
+    nn[i] = grid.nearest(&queries[3 * i], d2[i]);
+    if (nn[i] >= 0) continue;
+    rest.insert(rest.end(), {queries[3 * i], queries[3 * i + 1], queries[3 * i + 2]});
+    at.push_back(i);
+  }
+  if (at.empty()) return;
+  std::vector<int> rest_nn;
+  std::vector<float> rest_d2;
+  index.nearest(rest, rest_nn, rest_d2);
+  for (std::size_t k = 0; k < at.size(); ++k) nn[at[k]] = rest_nn[k], d2[at[k]] = rest_d2[k];
+}
 
 ModelAligner::ModelAligner(Cloud::ConstPtr model) : impl_(std::make_unique<Impl>()) {
   impl_->model = model;
@@ -44,7 +83,7 @@ IcpResult ModelAligner::align(const Cloud& source, const IcpOptions& options) co
       const Eigen::Vector3f q = (T * src[i]).cast<float>();
       query[3 * i] = q.x(), query[3 * i + 1] = q.y(), query[3 * i + 2] = q.z();
     }
-    impl_->index.nearest(query, nn, d2);
+    impl_->nearest(query, nn, d2);
     int n = 0;
     double sum2 = 0, sum = 0;
     for (std::size_t i = 0; i < m; ++i) {
@@ -78,7 +117,7 @@ IcpResult ModelAligner::align(const Cloud& source, const IcpOptions& options) co
 std::vector<float> ModelAligner::squared_distances(std::vector<float> points) const {
   std::vector<int> nn;
   std::vector<float> d2;
-  impl_->index.nearest(points, nn, d2);
+  impl_->nearest(points, nn, d2);
   return d2;
 }
 

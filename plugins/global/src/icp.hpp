@@ -1,5 +1,5 @@
-// Point-to-point ICP of a small cluster onto a model cloud whose k-d tree is
-// built once per model (PCL's ICP would rebuild a tree per call).
+// Point-to-point ICP of a small cluster onto a model cloud whose nearest-point grid and
+// k-d tree are built once per model (PCL's ICP would rebuild a tree per call).
 #pragma once
 
 #include <Eigen/Geometry>

@@ -13,3 +13,9 @@ target_compile_definitions(global_milk_test PRIVATE
 sortcell_target_defaults(global_milk_test)
 add_test(NAME global_milk_test COMMAND global_milk_test)
 set_tests_properties(global_milk_test PROPERTIES LABELS "contract")
+
+add_executable(global_nearest_grid_test test_nearest_grid.cpp ../src/nearest_grid.cpp)
+target_link_libraries(global_nearest_grid_test PRIVATE sortcell::conformance sortcell::scene
+                      sortcell::perception)
+sortcell_target_defaults(global_nearest_grid_test)
+add_test(NAME global_nearest_grid_test COMMAND global_nearest_grid_test)

@@ -1,0 +1,166 @@
+#include "nearest_grid.hpp"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace sortcell::global {
+
+namespace {
+
+// Larger grids (a model of metres at millimetre cells) and clouds are left to the k-d tree.
+constexpr std::size_t kMaxCells = std::size_t{1} << 22;
+constexpr std::size_t kMaxPoints = std::numeric_limits<std::uint16_t>::max();
+
+}  // namespace
+
+NearestGrid::NearestGrid(const Cloud& cloud, float cell, float band) {
+  if (cell <= 0) return;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto& p = cloud[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    xyz_.insert(xyz_.end(), {p.x, p.y, p.z});
+    cloud_index_.push_back(static_cast<int>(i));
+    lo = lo.cwiseMin(p.getVector3fMap().cast<double>());
+    hi = hi.cwiseMax(p.getVector3fMap().cast<double>());
+  }
+  const std::size_t points = cloud_index_.size();
+  std::size_t cells = 1;
+  for (int d = 0; d < 3; ++d) {
+    origin_[d] = static_cast<float>(lo[d] - band);
+    size_[d] = static_cast<int>(std::ceil((hi[d] - lo[d] + 2.0 * band) / cell)) + 1;
+    cells *= static_cast<std::size_t>(size_[d]);
+  }
+  if (points == 0 || cells > kMaxCells || points > kMaxPoints) {
+    xyz_.clear(), cloud_index_.clear();
+    return;
+  }
+  inv_cell_ = 1.0f / cell;
+  const auto corner = [&](int d, int i) { return origin_[d] + static_cast<double>(i) * cell; };
+  const auto point = [&](std::size_t n) {
+    return Eigen::Vector3d(xyz_[3 * n], xyz_[3 * n + 1], xyz_[3 * n + 2]);
+  };
+  // Visits the nodes (x, y, z) < count at corner + offset cells within `radius` of point n,
+  // with their squared distance: a ball, row by row.
+  const auto ball = [&](std::size_t n, double radius, double offset, const int count[3],
+                        auto&& visit) {
+    const Eigen::Vector3d p = point(n);
+    const auto range = [&](int d, double half, int& from, int& to) {
+      from = std::max(0, static_cast<int>(std::ceil((p[d] - half - origin_[d]) / cell - offset)));
+      to = std::min(count[d] - 1,
+                    static_cast<int>(std::floor((p[d] + half - origin_[d]) / cell - offset)));
+    };
+    int z0, z1;
+    range(2, radius, z0, z1);
+    for (int z = z0; z <= z1; ++z) {
+      const double dz = corner(2, z) + offset * cell - p[2], rz2 = radius * radius - dz * dz;
+      if (rz2 < 0) continue;
+      int y0, y1;
+      range(1, std::sqrt(rz2), y0, y1);
+      for (int y = y0; y <= y1; ++y) {
+        const double dy = corner(1, y) + offset * cell - p[1], ry2 = rz2 - dy * dy;
+        if (ry2 < 0) continue;
+        int x0, x1;
+        range(0, std::sqrt(ry2), x0, x1);
+        for (int x = x0; x <= x1; ++x) {
+          const double dx = corner(0, x) + offset * cell - p[0];
+          visit(x, y, z, dx * dx + dy * dy + dz * dz);
+        }
+      }
+    }
+  };
+
+  // The nearest points to the centres of the cells within the band and to their
+  // vertices (each within the band plus half a diagonal of some point). A point that one
+  // of them beats everywhere in a cell is never the nearest there.
+  const double diagonal = std::sqrt(3.0) * cell, slack = 1e-3 * cell;
+  const int vertex_count[3] = {size_[0] + 1, size_[1] + 1, size_[2] + 1};
+  const auto cell_at = [&](int x, int y, int z) {
+    return (static_cast<std::size_t>(z) * size_[1] + y) * size_[0] + x;
+  };
+  const auto vertex_at = [&](int x, int y, int z) {
+    return (static_cast<std::size_t>(z) * vertex_count[1] + y) * vertex_count[0] + x;
+  };
+  std::vector<double> centre_d2(cells, INFINITY);
+  std::vector<double> vertex_d2(vertex_at(0, 0, vertex_count[2]), INFINITY);
+  std::vector<std::uint16_t> centre_nn(cells), vertex_nn(vertex_d2.size());
+  for (std::size_t n = 0; n < points; ++n) {
+    ball(n, band, 0.5, size_, [&](int x, int y, int z, double e) {
+      const std::size_t k = cell_at(x, y, z);
+      if (e < centre_d2[k]) centre_d2[k] = e, centre_nn[k] = static_cast<std::uint16_t>(n);
+    });
+    ball(n, band + 0.5 * diagonal + slack, 0.0, vertex_count, [&](int x, int y, int z, double e) {
+      const std::size_t k = vertex_at(x, y, z);
+      if (e < vertex_d2[k]) vertex_d2[k] = e, vertex_nn[k] = static_cast<std::uint16_t>(n);
+    });
+  }
+  const auto competitors = [&](int x, int y, int z) {
+    std::array<std::uint16_t, 9> o{centre_nn[cell_at(x, y, z)]};
+    for (int v = 0; v < 8; ++v)
+      o[v + 1] = vertex_nn[vertex_at(x + (v & 1), y + (v >> 1 & 1), z + (v >> 2))];
+    return o;
+  };
+
+  // Cell k holds p when p is within its reach and no competitor is nearer on the whole
+  // cell (its box as float queries are binned into it, slightly widened).
+  // A candidate lies within the centre's distance plus the cell's diagonal of the centre
+  // (triangle inequality), so within the band plus the diagonal.
+  std::vector<double> reach2(cells, -1);
+  for (std::size_t k = 0; k < cells; ++k)
+    if (std::isfinite(centre_d2[k]))
+      reach2[k] = std::pow(std::sqrt(centre_d2[k]) + diagonal + slack, 2);
+  std::vector<std::pair<std::uint32_t, std::uint16_t>> pairs;
+  for (std::size_t n = 0; n < points; ++n) {
+    const Eigen::Vector3d p = point(n);
+    ball(n, band + diagonal + slack, 0.5, size_, [&](int x, int y, int z, double e) {
+      const std::size_t k = cell_at(x, y, z);
+      if (e > reach2[k]) return;
+      const Eigen::Vector3d box_lo(corner(0, x) - slack, corner(1, y) - slack,
+                                   corner(2, z) - slack);
+      const Eigen::Vector3d box_hi = box_lo + Eigen::Vector3d::Constant(cell + 2 * slack);
+      for (std::uint16_t o : competitors(x, y, z)) {
+        // min over the box of |q - p|^2 - |q - o|^2, linear in q.
+        const Eigen::Vector3d po = point(o), w = p - po;
+        double f = p.squaredNorm() - po.squaredNorm();
+        for (int d = 0; d < 3; ++d) f -= 2 * w[d] * (w[d] > 0 ? box_hi[d] : box_lo[d]);
+        if (f > 1e-12) return;
+      }
+      pairs.emplace_back(static_cast<std::uint32_t>(k), static_cast<std::uint16_t>(n));
+    });
+  }
+  // Counting sort by cell; each list keeps the cloud's order.
+  start_.assign(cells + 1, 0);
+  for (const auto& [k, n] : pairs) ++start_[k + 1];
+  for (std::size_t k = 0; k < cells; ++k) start_[k + 1] += start_[k];
+  candidates_.resize(pairs.size());
+  std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+  for (const auto& [k, n] : pairs) candidates_[fill[k]++] = n;
+}
+
+int NearestGrid::nearest(const float* q, float& d2) const {
+  if (start_.empty()) return -1;
+  std::size_t k = 0;
+  for (int d = 2; d >= 0; --d) {
+    const float f = (q[d] - origin_[d]) * inv_cell_;
+    if (!(f >= 0) || f >= static_cast<float>(size_[d])) return -1;
+    k = k * static_cast<std::size_t>(size_[d]) + static_cast<std::size_t>(f);
+  }
+  int best = -1;
+  for (std::uint32_t c = start_[k]; c < start_[k + 1]; ++c) {
+    const float* p = &xyz_[3 * candidates_[c]];
+    const float dx = q[0] - p[0], dy = q[1] - p[1], dz = q[2] - p[2];
+    const float e = dx * dx + dy * dy + dz * dz;
+    if (best < 0 || e < d2) best = candidates_[c], d2 = e;
+  }
+  return best < 0 ? -1 : cloud_index_[best];
+}
+
+std::size_t NearestGrid::bytes() const {
+  return xyz_.size() * sizeof(float) + cloud_index_.size() * sizeof(int) +
+         start_.size() * sizeof(std::uint32_t) + candidates_.size() * sizeof(std::uint16_t);
+}
+
+}  // namespace sortcell::global

@@ -1,0 +1,38 @@
+// Exact nearest model point by table lookup, for the ICP's correspondences: a grid in
+// model coordinates whose cells near the surface list the few model points that can be
+// nearest to some point of the cell (a k-d tree search visits many more). Queries in
+// cells farther from the surface, or outside the grid, are left to the k-d tree.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "sortcell/types.hpp"
+
+namespace sortcell::global {
+
+class NearestGrid {
+ public:
+  NearestGrid() = default;
+  // Cells whose centre lies within `band` of the cloud get candidate lists; `cell` is
+  // the cells' edge (m).
+  NearestGrid(const Cloud& cloud, float cell, float band);
+
+  // The cloud's index of the point nearest to q (x, y, z) and the squared distance to it,
+  // exactly as the k-d tree would give them (ties aside); -1 when q lies outside the band.
+  int nearest(const float* q, float& d2) const;
+
+  std::size_t bytes() const;
+
+ private:
+  float origin_[3] = {0, 0, 0};
+  float inv_cell_ = 0;
+  int size_[3] = {0, 0, 0};
+  std::vector<float> xyz_;                 // the cloud's finite points, packed
+  std::vector<int> cloud_index_;           // the k-th packed point is the cloud's cloud_index_[k]
+  std::vector<std::uint32_t> start_;       // cell k lists candidates_[start_[k] .. start_[k + 1])
+  std::vector<std::uint16_t> candidates_;  // packed points
+};
+
+}  // namespace sortcell::global

@@ -1,0 +1,48 @@
+// The ICP's nearest-point grid against the exact k-d tree search, on the conformance
+// test models: equal distances everywhere the grid answers.
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
+#include <random>
+
+#include "../src/nearest_grid.hpp"
+#include "sortcell/conformance/test_models.hpp"
+#include "sortcell/perception/point_index.hpp"
+
+using sortcell::global::NearestGrid;
+
+TEST_CASE("the grid's nearest point is the k-d tree's") {
+  for (const auto& model :
+       {sortcell::conformance::test_apple(), sortcell::conformance::test_banana()}) {
+    const sortcell::perception::PointIndex index(*model);
+    const NearestGrid grid(*model, 0.002f, 0.008f);
+    CHECK(grid.bytes() > 0);
+    // Points on, near and away from the surface, and outside the grid.
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<std::size_t> pick(0, model->size() - 1);
+    std::normal_distribution<float> offset(0.0f, 0.006f);
+    std::vector<float> queries;
+    for (int i = 0; i < 20000; ++i) {
+      const auto& p = (*model)[pick(rng)];
+      const float spread = i % 10 == 0 ? 5.0f : 1.0f;
+      queries.insert(queries.end(), {p.x + spread * offset(rng), p.y + spread * offset(rng),
+                                     p.z + spread * offset(rng)});
+    }
+    std::vector<int> nn;
+    std::vector<float> d2;
+    index.nearest(queries, nn, d2);
+    int answered = 0;
+    for (std::size_t i = 0; i < nn.size(); ++i) {
+      float e = 0;
+      const int k = grid.nearest(&queries[3 * i], e);
+      if (k < 0) continue;
+      ++answered;
+      CHECK(e == d2[i]);  // ties may name another point at the same distance
+      const auto& p = (*model)[static_cast<std::size_t>(k)];
+      const float dx = queries[3 * i] - p.x, dy = queries[3 * i + 1] - p.y,
+                  dz = queries[3 * i + 2] - p.z;
+      CHECK(dx * dx + dy * dy + dz * dz == e);
+    }
+    CHECK(answered > 8000);  // most queries lie within the band
+  }
+}
