@@ -371,15 +371,23 @@ Result<Hypothesis> Decoder::decode(const std::vector<std::int16_t>& samples,
                                    const std::function<bool(const std::string&)>& accept) {
   if (!has_grammar_) return make_error("no grammar set");
   Hypothesis h;
-  // With one warp the grammar goes first: when it hears no words, the word loop
-  // is not needed.
+  // Each search gets its own best warp: the gap compares the best the grammar can
+  // do with the best free words can do. (Taking the word loop's warp for both
+  // would favour the loop: its score would be a maximum, the grammar's not.)
+  // Scores first, without words; with one warp the grammar goes first, and when
+  // it hears nothing the word loop is not needed.
   const FrontEnd* best = &front_ends_.front();
   std::optional<double> best_loop;
   if (front_ends_.size() > 1) {
+    std::optional<double> best_grammar;
     for (const auto& f : front_ends_) {
-      auto loop = run(kLoopSearch, Cepstra(f.fe, samples), nullptr, accept);
+      const Cepstra cepstra(f.fe, samples);
+      auto loop = run(kLoopSearch, cepstra, nullptr, accept);
+      auto grammar = run(kGrammarSearch, cepstra, nullptr, accept);
       if (!loop) return loop.error();
-      if (!best_loop || *loop > *best_loop) best_loop = *loop, best = &f;
+      if (!grammar) return grammar.error();
+      if (!best_loop || *loop > *best_loop) best_loop = *loop;
+      if (!best_grammar || *grammar > *best_grammar) best_grammar = *grammar, best = &f;
     }
   }
   const Cepstra cepstra(best->fe, samples);

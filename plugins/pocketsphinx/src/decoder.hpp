@@ -34,8 +34,9 @@ struct DecoderOptions {
   // after the ones above; the decoder refuses unknown names or bad values.
   std::vector<std::string> extra_args;
   // Vocal tract length normalisation: the front end's frequency axis is scaled
-  // by each factor in turn (PocketSphinx's inverse_linear warp) and the one whose
-  // features the free word loop fits best decodes the utterance. {1} = no search.
+  // by each factor in turn (PocketSphinx's inverse_linear warp); the grammar and
+  // the word loop each score at their best one, and the grammar's decodes the
+  // words. {1} = no search.
   std::vector<double> warps = {1.0};
   // Also hear British pronunciations of the grammar's and the word loop's words
   // (accent.hpp), added to the dictionary as alternates.
@@ -75,7 +76,7 @@ class Decoder {
   // names the problem when it is refused.
   Status set_grammar(const std::string& jsgf);
   // Decodes one utterance of 16 kHz samples with the grammar, then the word loop
-  // (with several warps: the word loop at each, the grammar at the best).
+  // (with several warps: both at each, then the grammar's words at its best).
   // `accept` picks the hypothesis: the best path when it accepts it, else the
   // first of the next n-best alternatives it accepts. The n-best search (A* over
   // the lattice) costs more than the decoding itself, so it runs only then.

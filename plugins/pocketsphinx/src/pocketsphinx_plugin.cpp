@@ -51,7 +51,7 @@ class PocketSphinxSpeech final : public SpeechIO {
                    "folder of the understanding's lexicons (default: the project's)"),
         param_double("scene_weight", 3.0, 1.0, 100.0,
                      "grammar weight of the scene's own words against other words"),
-        param_double("reject_gap", 0.25, -5.0, 20.0,
+        param_double("reject_gap", 0.2, -5.0, 20.0,
                      "reject when the grammar path is this much worse per frame than a free "
                      "loop of words (natural log)"),
         param_double("gap_scale", 0.1, 0.01, 10.0, "softness of the confidence around reject_gap"),
@@ -64,7 +64,7 @@ class PocketSphinxSpeech final : public SpeechIO {
         param_string("decoder_args", std::string(),
                      "more PocketSphinx arguments, name/value pairs (e.g. '-wip 0.1 -silprob "
                      "0.1'); they win over the settings above"),
-        param_string("vtln", "1",
+        param_string("vtln", "0.9 1 1.1 1.2",
                      "vocal tract length normalisation: frequency warp factors tried on each "
                      "utterance (e.g. '0.9 1 1.1 1.2'), the best fitting one decodes; 1 for none"),
         param_bool("british", true,
@@ -408,7 +408,7 @@ class PocketSphinxSpeech final : public SpeechIO {
   bool denoise_ = false;
   speech::DenoiseOptions denoise_options_;
   Vocabulary vocabulary_;
-  double reject_gap_ = 0.25, gap_scale_ = 0.1, timeout_ = 8.0;
+  double reject_gap_ = 0.2, gap_scale_ = 0.1, timeout_ = 8.0;
   std::string speak_to_ = "device";
   std::filesystem::path wav_out_;
   speech::VoiceSettings voice_en_, voice_zh_;
