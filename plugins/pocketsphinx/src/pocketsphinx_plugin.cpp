@@ -66,7 +66,8 @@ class PocketSphinxSpeech final : public SpeechIO {
                      "0.1'); they win over the settings above"),
         param_string("vtln", "0.9 1 1.1 1.2",
                      "vocal tract length normalisation: frequency warp factors tried on each "
-                     "utterance (e.g. '0.9 1 1.1 1.2'), the best fitting one decodes; 1 for none"),
+                     "utterance; the grammar and the word loop each score at their best one; 1 "
+                     "for none (five times faster)"),
         param_bool("british", true,
                    "also hear British pronunciations of the grammar's words (no R after a "
                    "vowel, the vowels of box and basket), derived from the dictionary's"),
