@@ -382,9 +382,8 @@ class GlobalRecogniser final : public Recogniser {
     return label;
   }
 
-  // `placed` (when given) receives where the named object's model stands.
   SceneObject describe(const Cloud& cloud, const Candidate& c, const TableFrame& table,
-                       const Frame& frame, Placement* placed = nullptr) const {
+                       const Frame& frame) const {
     const Measurement& m = c.measurement;
     auto unknown = [&] { return describe_unknown(cloud, c, table); };
     SceneObject o;
@@ -502,7 +501,6 @@ class GlobalRecogniser final : public Recogniser {
     o.pose.translation() = pose * (s * model.box_centre);
     o.confidence = std::clamp(1.0 - c.match.distance / max_distance_, 0.0, 1.0);
     o.extra["match_distance"] = std::to_string(c.match.distance);
-    if (placed) *placed = {v.model, pose, s};
     return o;
   }
 
