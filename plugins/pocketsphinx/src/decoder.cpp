@@ -376,22 +376,23 @@ Result<Hypothesis> Decoder::decode(const std::vector<std::int16_t>& samples,
   // would favour the loop: its score would be a maximum, the grammar's not.)
   // Scores first, without words; with one warp the grammar goes first, and when
   // it hears nothing the word loop is not needed.
-  const FrontEnd* best = &front_ends_.front();
+  std::vector<Cepstra> warped;  // one per front end
+  for (const auto& f : front_ends_) warped.emplace_back(f.fe, samples);
+  std::size_t best = 0;
   std::optional<double> best_loop;
-  if (front_ends_.size() > 1) {
+  if (warped.size() > 1) {
     std::optional<double> best_grammar;
-    for (const auto& f : front_ends_) {
-      const Cepstra cepstra(f.fe, samples);
-      auto loop = run(kLoopSearch, cepstra, nullptr, accept);
-      auto grammar = run(kGrammarSearch, cepstra, nullptr, accept);
+    for (std::size_t i = 0; i < warped.size(); ++i) {
+      auto loop = run(kLoopSearch, warped[i], nullptr, accept);
+      auto grammar = run(kGrammarSearch, warped[i], nullptr, accept);
       if (!loop) return loop.error();
       if (!grammar) return grammar.error();
       if (!best_loop || *loop > *best_loop) best_loop = *loop;
-      if (!best_grammar || *grammar > *best_grammar) best_grammar = *grammar, best = &f;
+      if (!best_grammar || *grammar > *best_grammar) best_grammar = *grammar, best = i;
     }
   }
-  const Cepstra cepstra(best->fe, samples);
-  h.warp = best->warp;
+  const Cepstra& cepstra = warped[best];
+  h.warp = front_ends_[best].warp;
   auto g = run(kGrammarSearch, cepstra, &h, accept);
   if (!g) return g.error();
   h.grammar_ascr = *g;
