@@ -117,12 +117,12 @@ void DatasetAccumulator::add(const SceneScore& score, double total_ms,
   times_.push_back(total_ms);
   if (cpu_ms >= 0) cpu_times_.push_back(cpu_ms);
   for (const auto& [stage, ms] : stage_ms) {
-    auto it = std::find_if(stage_sums_.begin(), stage_sums_.end(),
+    auto it = std::find_if(stage_times_.begin(), stage_times_.end(),
                            [&](const auto& s) { return s.first == stage; });
-    if (it == stage_sums_.end())
-      stage_sums_.emplace_back(stage, ms);
+    if (it == stage_times_.end())
+      stage_times_.emplace_back(stage, std::vector<double>{ms});
     else
-      it->second += ms;
+      it->second.push_back(ms);
   }
 }
 
@@ -178,8 +178,7 @@ DatasetSummary DatasetAccumulator::summary() const {
     s.mean_ms = std::accumulate(t.begin(), t.end(), 0.0) / t.size();
     s.median_ms = median(t);
     s.max_ms = *std::max_element(t.begin(), t.end());
-    for (const auto& [stage, sum] : stage_sums_)
-      s.mean_stage_ms.emplace_back(stage, sum / t.size());
+    for (const auto& [stage, ms] : stage_times_) s.median_stage_ms.emplace_back(stage, median(ms));
   }
   return s;
 }
@@ -187,7 +186,7 @@ DatasetSummary DatasetAccumulator::summary() const {
 std::string format_table(const std::vector<DatasetSummary>& datasets) {
   std::vector<std::string> stages;
   for (const auto& d : datasets)
-    for (const auto& [stage, ms] : d.mean_stage_ms)
+    for (const auto& [stage, ms] : d.median_stage_ms)
       if (std::find(stages.begin(), stages.end(), stage) == stages.end()) stages.push_back(stage);
 
   std::vector<std::pair<std::string, std::vector<std::string>>> rows;
@@ -231,8 +230,8 @@ std::string format_table(const std::vector<DatasetSummary>& datasets) {
     return d.rmse_rotation_deg ? fmt("%.1f", *d.rmse_rotation_deg) : std::string("-");
   });
   for (const auto& stage : stages)
-    row("  " + stage + " (ms)", [&](const DatasetSummary& d) {
-      for (const auto& [s, ms] : d.mean_stage_ms)
+    row("  " + stage + ", median (ms)", [&](const DatasetSummary& d) {
+      for (const auto& [s, ms] : d.median_stage_ms)
         if (s == stage) return fmt("%.2f", ms);
       return std::string("-");
     });

@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -29,16 +30,21 @@ Cloud::ConstPtr borrow(const Cloud& cloud) {
 }
 
 // Least-squares plane through the points (smallest eigenvector of the covariance).
-Eigen::Vector4d fit_least_squares(const Cloud& cloud, const Indices& indices,
+Eigen::Vector4d fit_least_squares(const std::vector<Eigen::Vector3d>& points,
                                   const Eigen::Vector3d& axis) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (int i : indices) mean += pos(cloud[i]);
-  mean /= static_cast<double>(indices.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (int i : indices) {
-    const Eigen::Vector3d d = pos(cloud[i]) - mean;
-    cov += d * d.transpose();
+  for (const auto& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  // The six sums by hand: Eigen's d * d^T here went through the stack (a store-to-load
+  // stall per point) and took most of the plane fit's time.
+  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  for (const auto& p : points) {
+    const Eigen::Vector3d d = p - mean;
+    xx += d.x() * d.x(), xy += d.x() * d.y(), xz += d.x() * d.z();
+    yy += d.y() * d.y(), yz += d.y() * d.z(), zz += d.z() * d.z();
   }
+  Eigen::Matrix3d cov;
+  cov << xx, xy, xz, xy, yy, yz, xz, yz, zz;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov);
   Eigen::Vector3d n = solver.eigenvectors().col(0);
   if (n.dot(axis) < 0) n = -n;
@@ -86,22 +92,50 @@ void to_robot_frame(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_
   take_layout(camera_cloud, out);
 }
 
-Indices to_robot_frame_and_crop(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_camera,
-                                const WorkArea& area, Cloud& out) {
+void to_robot_frame_and_crop(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_camera,
+                             const WorkArea& area, CroppedFrame& frame) {
   const Eigen::Isometry3f T = T_robot_camera.cast<float>();
   const Eigen::Vector3f lo = area.min.cast<float>(), hi = area.max.cast<float>();
-  out.points.resize(camera_cloud.size());
-  Indices inside;
+  Cloud& out = frame.cloud;
+  pcl::PointXYZRGBA nan_point;
+  nan_point.x = nan_point.y = nan_point.z = std::numeric_limits<float>::quiet_NaN();
+  if (out.size() != camera_cloud.size()) {
+    out.points.assign(camera_cloud.size(), nan_point);
+    frame.inside.clear();  // nothing to reset
+  }
+  frame.before.swap(frame.inside);
+  frame.inside.clear();
+  frame.positions.clear();
+  const Eigen::Matrix3f R = T.linear();
+  const Eigen::Vector3f t = T.translation();
+  // One robot coordinate at a time, each tested before the next is computed: most
+  // points outside the area fail the first test. Same arithmetic, in the same
+  // order, as T * p. NaN fails every test.
+  auto coordinate = [&](int k, const pcl::PointXYZRGBA& c) {
+    return R(k, 0) * c.x + R(k, 1) * c.y + R(k, 2) * c.z + t[k];
+  };
   for (std::size_t i = 0; i < camera_cloud.size(); ++i) {
+    const auto& c = camera_cloud[i];
+    const float z = coordinate(2, c);
+    if (!(z >= lo.z() && z <= hi.z())) continue;
+    const float x = coordinate(0, c);
+    if (!(x >= lo.x() && x <= hi.x())) continue;
+    const float y = coordinate(1, c);
+    if (!(y >= lo.y() && y <= hi.y())) continue;
     auto& p = out.points[i];
-    p = camera_cloud[i];
-    p.getVector3fMap() = T * p.getVector3fMap();  // NaN stays NaN and fails the test below
-    if (p.x >= lo.x() && p.x <= hi.x() && p.y >= lo.y() && p.y <= hi.y() && p.z >= lo.z() &&
-        p.z <= hi.z())
-      inside.push_back(static_cast<int>(i));
+    p = c;
+    p.x = x, p.y = y, p.z = z;
+    frame.inside.push_back(static_cast<int>(i));
+    frame.positions.emplace_back(x, y, z);
+  }
+  // The points inside the last frame but not this one become NaN again (both ascend).
+  auto now = frame.inside.begin();
+  for (int i : frame.before) {
+    while (now != frame.inside.end() && *now < i) ++now;
+    if (now == frame.inside.end() || *now != i) out.points[i] = nan_point;
   }
   take_layout(camera_cloud, out);
-  return inside;
+  out.is_dense = false;
 }
 
 Indices finite_points(const Cloud& cloud) {
@@ -126,18 +160,31 @@ Indices crop(const Cloud& cloud, const WorkArea& area) {
 }
 
 Result<Plane> fit_plane(const Cloud& cloud, const Indices& indices, const PlaneOptions& options) {
-  if (indices.size() < 3) return make_error("too few points to fit a table plane");
-  std::mt19937 rng(options.seed);
+  Positions points;
+  points.reserve(indices.size());
+  for (int i : indices) points.push_back(cloud[i].getVector3fMap());
+  return fit_plane(points, options);
+}
+
+Result<Plane> fit_plane(const Positions& points, const PlaneOptions& options) {
+  if (points.size() < 3) return make_error("too few points to fit a table plane");
   // Hypotheses are scored on at most 4000 points drawn at random (with
-  // replacement: no copy of a whole frame's indices); the winner is refined on more.
-  Indices sample;
-  if (indices.size() > 4000) {
-    std::uniform_int_distribution<std::size_t> any(0, indices.size() - 1);
+  // replacement), the winner refined and checked on at most ~20000 evenly spread
+  // ones (more do not move a plane measurably); both gathered once, as doubles.
+  std::mt19937 rng(options.seed);
+  std::vector<Eigen::Vector3d> sample;
+  if (points.size() > 4000) {
+    std::uniform_int_distribution<std::size_t> any(0, points.size() - 1);
     sample.resize(4000);
-    for (auto& i : sample) i = indices[any(rng)];
+    for (auto& p : sample) p = points[any(rng)].cast<double>();
   } else {
-    sample = indices;
+    for (const auto& p : points) sample.push_back(p.cast<double>());
   }
+  const std::size_t stride = std::max<std::size_t>(1, points.size() / 20000);
+  std::vector<Eigen::Vector3d> spread;
+  spread.reserve(points.size() / stride + 1);
+  for (std::size_t k = 0; k < points.size(); k += stride)
+    spread.push_back(points[k].cast<double>());
   const Eigen::Vector3d axis = options.axis.normalized();
   const double cos_tilt = std::cos(options.max_tilt_deg * M_PI / 180.0);
   std::uniform_int_distribution<std::size_t> pick(0, sample.size() - 1);
@@ -147,9 +194,9 @@ Result<Plane> fit_plane(const Cloud& cloud, const Indices& indices, const PlaneO
   // w^3, so log(1 - p) / log(1 - w^3) draws find such a triple with probability p.
   double needed = options.max_iterations;
   for (int it = 0; it < options.max_iterations && it < needed; ++it) {
-    const Eigen::Vector3d a = pos(cloud[sample[pick(rng)]]);
-    const Eigen::Vector3d b = pos(cloud[sample[pick(rng)]]);
-    const Eigen::Vector3d c = pos(cloud[sample[pick(rng)]]);
+    const Eigen::Vector3d& a = sample[pick(rng)];
+    const Eigen::Vector3d& b = sample[pick(rng)];
+    const Eigen::Vector3d& c = sample[pick(rng)];
     Eigen::Vector3d n = (b - a).cross(c - a);
     if (n.norm() < 1e-9) continue;
     n.normalize();
@@ -157,8 +204,8 @@ Result<Plane> fit_plane(const Cloud& cloud, const Indices& indices, const PlaneO
     if (options.max_tilt_deg > 0 && n.dot(axis) < cos_tilt) continue;
     const double d = -n.dot(a);
     std::size_t count = 0;
-    for (int i : sample)
-      if (std::abs(n.dot(pos(cloud[i])) + d) <= options.distance) ++count;
+    for (const auto& p : sample)
+      if (std::abs(n.dot(p) + d) <= options.distance) ++count;
     if (count > best_count) {
       best_count = count;
       best << n, d;
@@ -171,24 +218,22 @@ Result<Plane> fit_plane(const Cloud& cloud, const Indices& indices, const PlaneO
   if (best_count < 3) return make_error("no table plane found");
   Plane plane;
   plane.coefficients = best;
-  // Two rounds of least-squares refinement on the inliers among at most ~20000
-  // evenly spread points (more do not move a plane measurably), then the inliers of all.
-  const std::size_t stride = std::max<std::size_t>(1, indices.size() / 20000);
-  for (int round = 0; round < 2; ++round) {
-    Indices support;
-    for (std::size_t k = 0; k < indices.size(); k += stride)
-      if (std::abs(plane.signed_distance(pos(cloud[indices[k]]))) <= options.distance)
-        support.push_back(indices[k]);
-    if (support.size() < 3) break;
-    plane.coefficients = fit_least_squares(cloud, support, axis);
+  auto support = [&] {
+    std::vector<Eigen::Vector3d> in;
+    for (const auto& p : spread)
+      if (std::abs(plane.signed_distance(p)) <= options.distance) in.push_back(p);
+    return in;
+  };
+  for (int round = 0; round < 2; ++round) {  // least squares on the inliers, twice
+    const auto in = support();
+    if (in.size() < 3) break;
+    plane.coefficients = fit_least_squares(in, axis);
   }
-  for (int i : indices)
-    if (std::abs(plane.signed_distance(pos(cloud[i]))) <= options.distance)
-      plane.inliers.push_back(i);
-  const double fraction = static_cast<double>(plane.inliers.size()) / indices.size();
-  if (fraction < options.min_inlier_fraction)
+  plane.inlier_fraction = static_cast<double>(support().size()) / spread.size();
+  if (plane.inlier_fraction < options.min_inlier_fraction)
     return make_error("no table plane found (best plane holds " +
-                      std::to_string(static_cast<int>(100 * fraction)) + " % of the points)");
+                      std::to_string(static_cast<int>(100 * plane.inlier_fraction)) +
+                      " % of the points)");
   return plane;
 }
 
@@ -198,6 +243,16 @@ Indices above_plane(const Cloud& cloud, const Indices& indices, const Plane& pla
   for (int i : indices) {
     const double h = plane.signed_distance(pos(cloud[i]));
     if (h > min_height && h <= max_height) out.push_back(i);
+  }
+  return out;
+}
+
+Indices above_plane(const CroppedFrame& frame, const Plane& plane, double min_height,
+                    double max_height) {
+  Indices out;
+  for (std::size_t k = 0; k < frame.inside.size(); ++k) {
+    const double h = plane.signed_distance(frame.positions[k].cast<double>());
+    if (h > min_height && h <= max_height) out.push_back(frame.inside[k]);
   }
   return out;
 }

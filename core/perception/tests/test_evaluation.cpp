@@ -83,8 +83,9 @@ TEST_CASE("dataset summary: rates, RMSE, median time, table") {
   CHECK(d.mean_ms == doctest::Approx(5.0));
   CHECK(d.rmse_x == doctest::Approx(std::sqrt(0.003 * 0.003 / 2)));
   CHECK(d.rmse_y == doctest::Approx(std::sqrt(0.004 * 0.004 / 2)));
-  REQUIRE(d.mean_stage_ms.size() == 2);
-  CHECK(d.mean_stage_ms[0].second == doctest::Approx(3.0));
+  REQUIRE(d.median_stage_ms.size() == 2);
+  CHECK(d.median_stage_ms[0].second == doctest::Approx(3.0));  // of 1, 3, 5
+  CHECK(d.median_stage_ms[1].second == doctest::Approx(1.0));  // of the scenes that ran it
   const std::string table = format_table({d});
   CHECK(table.find("accurate (%)") != std::string::npos);
   CHECK(table.find("66.7") != std::string::npos);

@@ -104,17 +104,55 @@ TEST_CASE("to_robot_frame into a kept cloud equals the allocating form, frame af
   }
 }
 
-TEST_CASE("to_robot_frame_and_crop equals to_robot_frame then crop") {
-  auto frame = fixture::render(two_fruit(), kCamera);
-  const auto expected = to_robot_frame(*frame, kCamera);
+TEST_CASE(
+    "to_robot_frame_and_crop equals to_robot_frame then crop, NaN elsewhere, frame after frame") {
   const WorkArea area{{0.45, -0.2, 0.01}, {0.7, 0.2, 0.3}};  // the fruit, not the whole table
-  const Indices expected_inside = crop(*expected, area);
-  REQUIRE(!expected_inside.empty());
-  sortcell::Cloud kept;
-  const Indices inside = to_robot_frame_and_crop(*frame, kCamera, area, kept);
-  CHECK(inside == expected_inside);
-  REQUIRE(kept.size() == expected->size());
-  CHECK(kept.height == frame->height);
-  for (int i : inside)
-    CHECK((kept[i].getVector3fMap() - (*expected)[i].getVector3fMap()).norm() < 1e-6f);
+  std::vector<fixture::Sphere> moved = two_fruit();
+  moved[0].centre.x() -= 0.08;  // partly out of the area: its old pixels must become NaN
+  moved.pop_back();
+  CroppedFrame kept;
+  for (const auto& spheres : {two_fruit(), moved, two_fruit()}) {
+    auto frame = fixture::render(spheres, kCamera);
+    const auto expected = to_robot_frame(*frame, kCamera);
+    const Indices expected_inside = crop(*expected, area);
+    REQUIRE(!expected_inside.empty());
+    to_robot_frame_and_crop(*frame, kCamera, area, kept);
+    CHECK(kept.inside == expected_inside);
+    REQUIRE(kept.positions.size() == kept.inside.size());
+    for (std::size_t k = 0; k < kept.inside.size(); ++k)
+      CHECK(kept.positions[k] == kept.cloud[kept.inside[k]].getVector3fMap());
+    REQUIRE(kept.cloud.size() == expected->size());
+    CHECK(kept.cloud.height == frame->height);
+    std::size_t next = 0, wrong = 0;
+    for (std::size_t i = 0; i < kept.cloud.size(); ++i) {
+      const auto& p = kept.cloud[i];
+      const bool inside = next < expected_inside.size() && expected_inside[next] == int(i);
+      if (inside) {
+        ++next;
+        if ((p.getVector3fMap() - (*expected)[i].getVector3fMap()).norm() > 1e-6f ||
+            p.rgba != (*expected)[i].rgba)
+          ++wrong;
+      } else if (!std::isnan(p.x) || !std::isnan(p.y) || !std::isnan(p.z)) {
+        ++wrong;
+      }
+    }
+    CHECK(wrong == 0);
+  }
+}
+
+TEST_CASE(
+    "the whole-frame work area holds every finite point; plane and height filter agree on both "
+    "forms") {
+  auto frame = fixture::render(two_fruit(), kCamera);
+  const auto moved = to_robot_frame(*frame, kCamera);
+  CroppedFrame kept;
+  to_robot_frame_and_crop(*frame, kCamera, WorkArea::all(), kept);
+  CHECK(kept.inside == finite_points(*moved));
+  auto from_cloud = fit_plane(*moved, kept.inside, PlaneOptions{});
+  auto from_positions = fit_plane(kept.positions, PlaneOptions{});
+  REQUIRE(from_cloud.ok());
+  REQUIRE(from_positions.ok());
+  CHECK(from_cloud->coefficients == from_positions->coefficients);
+  CHECK(above_plane(kept, *from_positions, 0.005, 0.3) ==
+        above_plane(*moved, kept.inside, *from_cloud, 0.005, 0.3));
 }

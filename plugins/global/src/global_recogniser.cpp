@@ -220,20 +220,15 @@ class GlobalRecogniser final : public Recogniser {
       t = Clock::now();
     };
 
-    const Cloud* cloud = &robot_frame_;
+    const Cloud* cloud = &robot_frame_.cloud;
     const Eigen::Vector3d camera = frame.camera.T_robot_camera.translation();
-    pp::Indices area;
-    if (crop_) {
-      area = pp::to_robot_frame_and_crop(*frame.cloud, frame.camera.T_robot_camera,
-                                         pp::work_area(cell_, 0.05, max_height_), robot_frame_);
-    } else {
-      pp::to_robot_frame(*frame.cloud, frame.camera.T_robot_camera, robot_frame_);
-      area = pp::finite_points(robot_frame_);
-    }
+    pp::to_robot_frame_and_crop(
+        *frame.cloud, frame.camera.T_robot_camera,
+        crop_ ? pp::work_area(cell_, 0.05, max_height_) : pp::WorkArea::all(), robot_frame_);
     stage("preprocess");
 
-    const pp::Plane plane = table_plane(*cloud, area, camera);
-    const pp::Indices above = pp::above_plane(*cloud, area, plane, min_height_, max_height_);
+    const pp::Plane plane = table_plane(camera);
+    const pp::Indices above = pp::above_plane(robot_frame_, plane, min_height_, max_height_);
     stage("plane");
 
     const pp::Clusters clusters = pp::cluster(*cloud, above, cluster_);
@@ -282,11 +277,10 @@ class GlobalRecogniser final : public Recogniser {
  private:
   // The RANSAC table plane; the cell's table top when none is found (or the one
   // found lies too far from it), so that a lone object still has a floor.
-  pp::Plane table_plane(const Cloud& cloud, const pp::Indices& area,
-                        const Eigen::Vector3d& camera) const {
+  pp::Plane table_plane(const Eigen::Vector3d& camera) const {
     pp::Plane fallback;
     fallback.coefficients = Eigen::Vector4d(0, 0, 1, -cell_.table_min.z());
-    auto fitted = pp::fit_plane(cloud, area, plane_);
+    auto fitted = pp::fit_plane(robot_frame_.positions, plane_);
     if (!fitted) {
       log().debug("table plane: {}; using the cell's table", fitted.message());
       return fallback;
@@ -758,7 +752,7 @@ class GlobalRecogniser final : public Recogniser {
     return out;
   }
 
-  Cloud robot_frame_;  // the frame in the robot frame, kept so its storage is reused
+  pp::CroppedFrame robot_frame_;  // the frame in the robot frame, kept so its storage is reused
   std::unique_ptr<sortcell::localfeatures::Pipeline> fallback_;  // null: none
   pp::PlaneOptions plane_;
   pp::ClusterOptions cluster_;

@@ -65,7 +65,9 @@ struct DatasetSummary {
   // Process CPU time per scene (all threads), when the caller measured it: on a
   // machine shared with other work, wall time mostly measures the others.
   std::optional<double> mean_cpu_ms, median_cpu_ms;
-  std::vector<std::pair<std::string, double>> mean_stage_ms;  // pipeline order
+  // Median of each stage over the scenes that ran it, in pipeline order (a first
+  // frame's one-off work, page faults and lazily built indices, would dominate a mean).
+  std::vector<std::pair<std::string, double>> median_stage_ms;
 };
 
 // Collects the scenes of one dataset.
@@ -81,7 +83,7 @@ class DatasetAccumulator {
   std::string name_;
   std::vector<SceneScore> scores_;
   std::vector<double> times_, cpu_times_;
-  std::vector<std::pair<std::string, double>> stage_sums_;
+  std::vector<std::pair<std::string, std::vector<double>>> stage_times_;
 };
 
 // A Table-4-style text table, one column per dataset.

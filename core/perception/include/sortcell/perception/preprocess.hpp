@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "sortcell/result.hpp"
@@ -17,11 +18,16 @@ namespace sortcell::perception {
 
 using Indices = pcl::Indices;
 using Clusters = std::vector<Indices>;
+using Positions = std::vector<Eigen::Vector3f>;
 
 // An axis-aligned box in the robot frame (the table's work area, with heights).
 struct WorkArea {
   Eigen::Vector3d min{0.25, -0.45, -0.02};
   Eigen::Vector3d max{0.85, 0.45, 0.30};
+  static WorkArea all() {  // holds every finite point
+    const double inf = std::numeric_limits<double>::infinity();
+    return {Eigen::Vector3d::Constant(-inf), Eigen::Vector3d::Constant(inf)};
+  }
 };
 
 // The work area above a cell's table: its footprint, from `below` under the top to
@@ -35,10 +41,23 @@ Cloud::Ptr to_robot_frame(const Cloud& camera_cloud, const Eigen::Isometry3d& T_
 // frames saves allocating (and page-faulting in) a full frame every time.
 void to_robot_frame(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_camera, Cloud& out);
 
-// Both of the above in one pass over the frame (the frame is read once, not twice):
-// `out` as to_robot_frame writes it, and the indices crop(out, area) would return.
-Indices to_robot_frame_and_crop(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_camera,
-                                const WorkArea& area, Cloud& out);
+// A frame moved into the robot frame and cropped to a work area, kept from frame
+// to frame so its storage is reused. Only the points inside the area are written
+// (about a third of a Kinect frame on the default cell); every other point of
+// `cloud` is NaN.
+struct CroppedFrame {
+  Cloud cloud;          // organised as the camera's frame
+  Indices inside;       // the points inside the area, ascending
+  Positions positions;  // of the points `inside`, side by side: passes over all
+                        // of them read 12 bytes a point, not a 32-byte point each
+  Indices before;       // the last frame's `inside` (its storage is reused too)
+};
+
+// to_robot_frame and crop in one pass over the frame: `frame.inside` holds the
+// indices crop(to_robot_frame(camera_cloud), area) would return, `frame.cloud`
+// to_robot_frame's points there.
+void to_robot_frame_and_crop(const Cloud& camera_cloud, const Eigen::Isometry3d& T_robot_camera,
+                             const WorkArea& area, CroppedFrame& frame);
 
 // Indices of the finite points (x, y, z all finite).
 Indices finite_points(const Cloud& cloud);
@@ -61,19 +80,24 @@ struct PlaneOptions {
 // A plane n.p + d = 0 with |n| = 1 and n oriented along `axis` (pointing up).
 struct Plane {
   Eigen::Vector4d coefficients = Eigen::Vector4d(0, 0, 1, 0);
-  Indices inliers;
+  double inlier_fraction = 0;  // of the (evenly subsampled) points it was fitted to
   double signed_distance(const Eigen::Vector3d& p) const {
     return coefficients.head<3>().dot(p) + coefficients[3];
   }
 };
 
-// RANSAC plane fit over `indices` (subsampled internally when there are many),
+// RANSAC plane fit over the points (subsampled internally when there are many),
 // refined by least squares on the inliers. An error when no plane holds enough points.
+Result<Plane> fit_plane(const Positions& points, const PlaneOptions& options);
+// The same over the cloud's points at `indices`.
 Result<Plane> fit_plane(const Cloud& cloud, const Indices& indices, const PlaneOptions& options);
 
 // The points whose height above the plane lies in (min_height, max_height].
 Indices above_plane(const Cloud& cloud, const Indices& indices, const Plane& plane,
                     double min_height, double max_height);
+// The same for a cropped frame's points.
+Indices above_plane(const CroppedFrame& frame, const Plane& plane, double min_height,
+                    double max_height);
 
 // Voxel-grid down-sampling of the selected points (centroid per voxel; colour averaged).
 Cloud::Ptr voxel_grid(const Cloud& cloud, const Indices& indices, double leaf);
