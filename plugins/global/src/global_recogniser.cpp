@@ -118,6 +118,12 @@ class GlobalRecogniser final : public Recogniser {
         param_double("max_free_space_violation", 0.15, 0.0, 1.0,
                      "objects with a larger fraction of contradicted model points are unknown; "
                      "0 = no check"),
+        param_double("rest_max_tilt_deg", 20.0, 0.0, 90.0,
+                     "fits of models that are not symmetric leaning less than this (deg) are "
+                     "tried upright, turning only about the table's normal; 0 = never"),
+        param_double("rest_rms_tolerance", 0.25, 0.0, 10.0,
+                     "the upright fit is kept when its inlier RMS is at most this fraction "
+                     "above the free fit's"),
         param_string("fallback", "cshot",
                      "local-feature pipeline for clusters no view explains (piles, fruit on "
                      "fruit); none = report them unknown",
@@ -173,6 +179,8 @@ class GlobalRecogniser final : public Recogniser {
     icp_max_rms_ = p.get_double("icp_max_rms");
     free_space_tolerance_ = p.get_double("free_space_tolerance");
     free_space_margin_ = p.get_double("free_space_margin");
+    rest_max_tilt_deg_ = p.get_double("rest_max_tilt_deg");
+    rest_rms_tolerance_ = p.get_double("rest_rms_tolerance");
     max_free_space_violation_ = p.get_double("max_free_space_violation");
     auto kind = parse_descriptor(p.get_string("descriptor"));
     if (!kind) return kind.error();
@@ -477,6 +485,8 @@ class GlobalRecogniser final : public Recogniser {
           pose = refined, inliers = r.inlier_fraction, violated = violation, rms = s * r.rms;
         if (passes(inliers, violated, rms)) break;
       }
+      if (passes(inliers, violated, rms))
+        rest_on_table(cloud, c.indices, frame, table, v.model, s, pose, inliers, violated, rms);
       o.extra["icp_inliers"] = std::to_string(inliers);
       o.extra["icp_rms"] = std::to_string(rms);
     } else {
@@ -725,12 +735,43 @@ class GlobalRecogniser final : public Recogniser {
     return seen ? static_cast<double>(violated) / seen : 0.0;
   }
 
+  // An object on a table rests as it was modelled, its z up; a model reconstructed
+  // without its underside lets the free fit roll an elongated fruit by ~10 deg, which
+  // moves its centre by millimetres. When the fit of a model that is not symmetric
+  // leans by less than `rest_max_tilt_deg`, the model is stood upright about its centre
+  // and fitted again turning only about the table's normal; that fit replaces the free
+  // one when it passes the same checks with an inlier RMS at most `rest_rms_tolerance`
+  // above it. (Symmetric models keep the free fit: upright, round fruit sat lower.)
+  void rest_on_table(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
+                     const TableFrame& table, int model, double s, Eigen::Isometry3d& pose,
+                     double& inliers, double& violated, double& rms) const {
+    if (rest_max_tilt_deg_ <= 0 || views_.model(model).symmetric) return;
+    const Eigen::Vector3d up = table.up.normalized(), z = pose.linear().col(2);
+    if (z.dot(up) < std::cos(rest_max_tilt_deg_ * kPi / 180)) return;
+    const Eigen::Vector3d box_centre = s * views_.model(model).box_centre;
+    const Eigen::Vector3d centre = pose * box_centre;
+    Eigen::Isometry3d upright = Eigen::Isometry3d::Identity();
+    upright.linear() = Eigen::Quaterniond::FromTwoVectors(z, up).toRotationMatrix() * pose.linear();
+    upright.translation() = centre - upright.linear() * box_centre;
+    IcpResult r;
+    const Eigen::Isometry3d rested = refine_pose(cloud, indices, model, upright, s, icp_points_,
+                                                 icp_.iterations, r, Eigen::Vector3d::UnitZ());
+    const double violation = free_space_violation(frame, table, model, rested, s);
+    log().debug("resting fit: inliers {:.3f}, rms {:.4f} (free {:.4f}), violation {:.3f}",
+                r.inlier_fraction, s * r.rms, rms, violation);
+    if (!passes(r.inlier_fraction, violation, s * r.rms) ||
+        s * r.rms > rms * (1 + rest_rms_tolerance_))
+      return;
+    pose = rested, inliers = r.inlier_fraction, violated = violation, rms = s * r.rms;
+  }
+
   // ICP of the cluster (scaled back to model size) onto the model. The rotation is
   // free for every model: a "symmetric" fruit is never exactly symmetric (a carambola
   // on its side, a lemon's tips), and a wrong turn would pull its centre sideways.
   Eigen::Isometry3d refine_pose(const Cloud& cloud, const pp::Indices& indices, int model,
                                 const Eigen::Isometry3d& pose, double s, std::size_t points,
-                                int iterations, IcpResult& r) const {
+                                int iterations, IcpResult& r,
+                                const Eigen::Vector3d& axis = Eigen::Vector3d::Zero()) const {
     const Eigen::Isometry3d inv = pose.inverse();
     Cloud source;
     const std::size_t step = std::max<std::size_t>(1, indices.size() / points);
@@ -742,6 +783,7 @@ class GlobalRecogniser final : public Recogniser {
     IcpOptions options = icp_;
     options.iterations = iterations;
     options.max_distance = icp_.max_distance / s;
+    options.axis = axis;
     r = views_.aligner(model).align(source, options);
     if (r.inlier_fraction < 0.5) return pose;
     // p_robot = pose * (s * q_init), q_model = D * q_init  =>  pose' = pose * S * D^-1 * S^-1.
@@ -766,6 +808,7 @@ class GlobalRecogniser final : public Recogniser {
   double icp_min_inliers_ = 0.6, icp_max_rms_ = 0.0035;
   double free_space_tolerance_ = 0.01, free_space_margin_ = 0.005;
   double max_free_space_violation_ = 0.15;
+  double rest_max_tilt_deg_ = 20, rest_rms_tolerance_ = 0.25;
   std::size_t icp_points_ = 100;
   double max_distance_ = 2.5, min_scale_ = 0.8, max_scale_ = 1.2;
   int max_split_ = 1;

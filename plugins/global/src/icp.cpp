@@ -17,6 +17,24 @@ namespace {
 constexpr float kGridCell = 0.002f;
 constexpr float kGridBand = 0.008f;
 
+// The rotation about `axis` (unit) and translation that best map a onto b (least
+// squares): the angle of the correlation of the centred points in the plane normal to it.
+Eigen::Matrix4d align_about_axis(const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b,
+                                 const Eigen::Vector3d& axis) {
+  const Eigen::Vector3d ma = a.rowwise().mean(), mb = b.rowwise().mean();
+  double sin_sum = 0, cos_sum = 0;
+  for (Eigen::Index i = 0; i < a.cols(); ++i) {
+    Eigen::Vector3d p = a.col(i) - ma, q = b.col(i) - mb;
+    p -= axis.dot(p) * axis, q -= axis.dot(q) * axis;
+    sin_sum += axis.dot(p.cross(q));
+    cos_sum += p.dot(q);
+  }
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(std::atan2(sin_sum, cos_sum), axis).toRotationMatrix();
+  T.translation() = mb - T.linear() * ma;
+  return T.matrix();
+}
+
 }  // namespace
 
 struct ModelAligner::Impl {
@@ -99,7 +117,9 @@ IcpResult ModelAligner::align(const Cloud& source, const IcpOptions& options) co
     result.cost = (sum + std::sqrt(max2) * static_cast<double>(m - n)) / m;
     if (n < 3) break;
     Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
-    if (options.rotate) {
+    if (options.rotate && !options.axis.isZero()) {
+      step.matrix() = align_about_axis(a.leftCols(n), b.leftCols(n), options.axis);
+    } else if (options.rotate) {
       step.matrix() = Eigen::umeyama(a.leftCols(n), b.leftCols(n), false);
     } else {
       step.translation() = (b.leftCols(n) - a.leftCols(n)).rowwise().mean();

@@ -14,6 +14,9 @@ struct IcpOptions {
   int iterations = 15;
   double max_distance = 0.01;  // correspondences farther apart are ignored (m)
   bool rotate = true;          // false: translation only (symmetric models)
+  // With rotate: turn only about this unit axis (model frame), e.g. the table's normal
+  // for an object resting on it. Zero: any rotation.
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
 };
 
 struct IcpResult {

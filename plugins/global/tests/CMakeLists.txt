@@ -19,3 +19,9 @@ target_link_libraries(global_nearest_grid_test PRIVATE sortcell::conformance sor
                       sortcell::perception)
 sortcell_target_defaults(global_nearest_grid_test)
 add_test(NAME global_nearest_grid_test COMMAND global_nearest_grid_test)
+
+add_executable(global_icp_test test_icp.cpp ../src/icp.cpp ../src/nearest_grid.cpp)
+target_link_libraries(global_icp_test PRIVATE sortcell::conformance sortcell::scene
+                      sortcell::perception)
+sortcell_target_defaults(global_icp_test)
+add_test(NAME global_icp_test COMMAND global_icp_test)

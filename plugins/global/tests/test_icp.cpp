@@ -1,0 +1,66 @@
+// The ICP of `global`: a free fit and one turning only about a given axis (an object
+// resting on the table), on the conformance test banana.
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
+#include "../src/icp.hpp"
+#include "sortcell/conformance/test_models.hpp"
+
+using namespace sortcell;
+using sortcell::global::IcpOptions;
+using sortcell::global::ModelAligner;
+
+namespace {
+// Every 7th point of the model (an ellipsoid, round about its x axis) moved by
+// `moved`: a cluster seen at a pose off the model's.
+Cloud cluster(const Cloud& model, const Eigen::Isometry3d& moved) {
+  Cloud out;
+  for (std::size_t i = 0; i < model.size(); i += 7) {
+    auto p = model[i];
+    p.getVector3fMap() = (moved * p.getVector3fMap().cast<double>()).cast<float>();
+    out.push_back(p);
+  }
+  return out;
+}
+
+double angle_deg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180 / M_PI; }
+}  // namespace
+
+TEST_CASE("turning about an axis: the yaw and shift are undone, nothing else turns") {
+  const auto model = conformance::test_banana();
+  const ModelAligner aligner(model);
+  Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
+  moved.linear() = Eigen::AngleAxisd(8 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  moved.translation() = Eigen::Vector3d(0.002, -0.001, 0.0015);
+  IcpOptions about_z;
+  about_z.iterations = 30;
+  about_z.axis = Eigen::Vector3d::UnitZ();
+  const auto r = aligner.align(cluster(*model, moved), about_z);
+  const Eigen::Isometry3d residual = r.transform * moved;  // identity when undone
+  CHECK(angle_deg(residual.linear()) < 0.2);
+  CHECK(residual.translation().norm() < 3e-4);
+  CHECK(r.inlier_fraction > 0.99);
+  // The fit's rotation is about z only, to rounding.
+  CHECK((r.transform.linear() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm() <
+        1e-9);
+}
+
+TEST_CASE("a tilt is kept out of the axis fit and recovered by the free one") {
+  const auto model = conformance::test_banana();
+  const ModelAligner aligner(model);
+  Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
+  moved.linear() = (Eigen::AngleAxisd(6 * M_PI / 180, Eigen::Vector3d::UnitZ()) *
+                    Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitY()))
+                       .toRotationMatrix();
+  const Cloud seen = cluster(*model, moved);
+  IcpOptions free;
+  free.iterations = 30;
+  IcpOptions about_z = free;
+  about_z.axis = Eigen::Vector3d::UnitZ();
+  const auto f = aligner.align(seen, free);
+  const auto a = aligner.align(seen, about_z);
+  CHECK(angle_deg((f.transform * moved).linear()) < 0.5);
+  CHECK((a.transform.linear() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm() <
+        1e-9);
+  CHECK(a.rms > f.rms);  // the tilt it may not undo shows in its residual
+}
