@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <mutex>
+#include <utility>
 
 #include "nearest_grid.hpp"
 #include "sortcell/perception/point_index.hpp"
@@ -70,8 +71,8 @@ void ModelAligner::Impl::nearest(std::vector<float>& queries, std::vector<int>& 
 }
 
 ModelAligner::ModelAligner(Cloud::ConstPtr model) : impl_(std::make_unique<Impl>()) {
-  impl_->model = model;
-  impl_->index.build(*model);
+  impl_->model = std::move(model);
+  impl_->index.build(*impl_->model);
 }
 ModelAligner::~ModelAligner() = default;
 ModelAligner::ModelAligner(ModelAligner&&) noexcept = default;
