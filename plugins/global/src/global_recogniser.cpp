@@ -422,7 +422,7 @@ class GlobalRecogniser final : public Recogniser {
     pose.translation() = m.from_frame(f, table) - pose.linear() * (s * model.box_centre);
 
     const bool refine = icp_mode_ == "all" || (icp_mode_ == "asymmetric" && !model.symmetric);
-    double inliers = 1.0, violated = 0.0, rms = 0.0;
+    Fit best{pose};
     if (refine) {
       // A nearly flat view (a banana from above) looks the same turned half a turn
       // about the vertical, but puts the box centre on the wrong side: try both, and
@@ -475,25 +475,21 @@ class GlobalRecogniser final : public Recogniser {
       // fails either check, the next (the short screening fit can rank a wrong way
       // round first), and when all fail, the best one's failure is reported.
       for (std::size_t k = 0; k < ranked.size(); ++k) {
-        IcpResult r;
-        const Eigen::Isometry3d refined = refine_pose(cloud, c.indices, v.model, ranked[k].second,
-                                                      s, icp_points_, icp_.iterations, r);
-        const double violation = free_space_violation(frame, table, v.model, refined, s);
+        const Fit f = fit(cloud, c.indices, frame, table, v.model, ranked[k].second, s);
         log().debug("start {} of {} (screened {:.4f}): inliers {:.3f}, free-space violation {:.3f}",
-                    k + 1, ranked.size(), ranked[k].first, r.inlier_fraction, violation);
-        if (k == 0 || passes(r.inlier_fraction, violation, s * r.rms))
-          pose = refined, inliers = r.inlier_fraction, violated = violation, rms = s * r.rms;
-        if (passes(inliers, violated, rms)) break;
+                    k + 1, ranked.size(), ranked[k].first, f.inliers, f.violated);
+        if (k == 0 || passes(f)) best = f;
+        if (passes(best)) break;
       }
-      if (passes(inliers, violated, rms))
-        rest_on_table(cloud, c.indices, frame, table, v.model, s, pose, inliers, violated, rms);
-      o.extra["icp_inliers"] = std::to_string(inliers);
-      o.extra["icp_rms"] = std::to_string(rms);
+      if (passes(best)) rest_on_table(cloud, c.indices, frame, table, v.model, s, best);
+      o.extra["icp_inliers"] = std::to_string(best.inliers);
+      o.extra["icp_rms"] = std::to_string(best.rms);
     } else {
-      violated = free_space_violation(frame, table, v.model, pose, s);
+      best.violated = free_space_violation(frame, table, v.model, pose, s);
     }
-    o.extra["free_space_violation"] = std::to_string(violated);
-    if (!passes(inliers, violated, rms)) return unknown();
+    pose = best.pose;
+    o.extra["free_space_violation"] = std::to_string(best.violated);
+    if (!passes(best)) return unknown();
 
     o.category = model.category;
     o.name = model.name;
@@ -680,6 +676,27 @@ class GlobalRecogniser final : public Recogniser {
   // rms: of the fit's inliers (m). A fruit model fitted to a fruit leaves about the
   // sensor's noise; fitted to a box or a can, whose faces and edges it cannot follow,
   // its inliers spread over the whole correspondence distance.
+  // A fitted pose with the figures its checks read: the share of the cluster's points
+  // near the model, its contradicted share of model points, the inliers' RMS (m).
+  struct Fit {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    double inliers = 1.0, violated = 0.0, rms = 0.0;
+  };
+
+  // The full ICP from `start` (turning only about `axis` when given), then the
+  // free-space check of where it ends.
+  Fit fit(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
+          const TableFrame& table, int model, const Eigen::Isometry3d& start, double s,
+          const Eigen::Vector3d& axis = Eigen::Vector3d::Zero()) const {
+    IcpResult r;
+    Fit f;
+    f.pose = refine_pose(cloud, indices, model, start, s, icp_points_, icp_.iterations, r, axis);
+    f.inliers = r.inlier_fraction, f.rms = s * r.rms;
+    f.violated = free_space_violation(frame, table, model, f.pose, s);
+    return f;
+  }
+
+  bool passes(const Fit& f) const { return passes(f.inliers, f.violated, f.rms); }
   bool passes(double icp_inliers, double free_space_violation, double rms) const {
     return icp_inliers >= icp_min_inliers_ && !(icp_max_rms_ > 0 && rms > icp_max_rms_) &&
            !(max_free_space_violation_ > 0 && free_space_violation > max_free_space_violation_);
@@ -743,9 +760,9 @@ class GlobalRecogniser final : public Recogniser {
   // one when it passes the same checks with an inlier RMS at most `rest_rms_tolerance`
   // above it. (Symmetric models keep the free fit: upright, round fruit sat lower.)
   void rest_on_table(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
-                     const TableFrame& table, int model, double s, Eigen::Isometry3d& pose,
-                     double& inliers, double& violated, double& rms) const {
+                     const TableFrame& table, int model, double s, Fit& best) const {
     if (rest_max_tilt_deg_ <= 0 || views_.model(model).symmetric) return;
+    const Eigen::Isometry3d& pose = best.pose;
     const Eigen::Vector3d up = table.up.normalized(), z = pose.linear().col(2);
     if (z.dot(up) < std::cos(rest_max_tilt_deg_ * kPi / 180)) return;
     const Eigen::Vector3d box_centre = s * views_.model(model).box_centre;
@@ -753,16 +770,11 @@ class GlobalRecogniser final : public Recogniser {
     Eigen::Isometry3d upright = Eigen::Isometry3d::Identity();
     upright.linear() = Eigen::Quaterniond::FromTwoVectors(z, up).toRotationMatrix() * pose.linear();
     upright.translation() = centre - upright.linear() * box_centre;
-    IcpResult r;
-    const Eigen::Isometry3d rested = refine_pose(cloud, indices, model, upright, s, icp_points_,
-                                                 icp_.iterations, r, Eigen::Vector3d::UnitZ());
-    const double violation = free_space_violation(frame, table, model, rested, s);
+    const Fit rested =
+        fit(cloud, indices, frame, table, model, upright, s, Eigen::Vector3d::UnitZ());
     log().debug("resting fit: inliers {:.3f}, rms {:.4f} (free {:.4f}), violation {:.3f}",
-                r.inlier_fraction, s * r.rms, rms, violation);
-    if (!passes(r.inlier_fraction, violation, s * r.rms) ||
-        s * r.rms > rms * (1 + rest_rms_tolerance_))
-      return;
-    pose = rested, inliers = r.inlier_fraction, violated = violation, rms = s * r.rms;
+                rested.inliers, rested.rms, best.rms, rested.violated);
+    if (passes(rested) && rested.rms <= best.rms * (1 + rest_rms_tolerance_)) best = rested;
   }
 
   // ICP of the cluster (scaled back to model size) onto the model. The rotation is
