@@ -235,7 +235,7 @@ class GlobalRecogniser final : public Recogniser {
         crop_ ? pp::work_area(cell_, 0.05, max_height_) : pp::WorkArea::all(), robot_frame_);
     stage("preprocess");
 
-    const pp::Plane plane = table_plane(camera);
+    const pp::Plane plane = table_plane(robot_frame_.positions, camera);
     const pp::Indices above = pp::above_plane(robot_frame_, plane, min_height_, max_height_);
     stage("plane");
 
@@ -285,10 +285,10 @@ class GlobalRecogniser final : public Recogniser {
  private:
   // The RANSAC table plane; the cell's table top when none is found (or the one
   // found lies too far from it), so that a lone object still has a floor.
-  pp::Plane table_plane(const Eigen::Vector3d& camera) const {
+  pp::Plane table_plane(const pp::Positions& points, const Eigen::Vector3d& camera) const {
     pp::Plane fallback;
     fallback.coefficients = Eigen::Vector4d(0, 0, 1, -cell_.table_min.z());
-    auto fitted = pp::fit_plane(robot_frame_.positions, plane_);
+    auto fitted = pp::fit_plane(points, plane_);
     if (!fitted) {
       log().debug("table plane: {}; using the cell's table", fitted.message());
       return fallback;
