@@ -696,6 +696,7 @@ Result<Output> Pipeline::run(const Cloud& robot_cloud, const Eigen::Vector3d& vi
       d.support = best->verdict.support;
       d.visible = best->verdict.visible;
       d.rmse = best->verdict.rmse;
+      d.colour = best->verdict.colour;
       d.support_points = std::make_shared<Cloud>();
       for (int i : best->verdict.supporting) {
         d.mean_rgb += rgb_of((*scene)[i]);

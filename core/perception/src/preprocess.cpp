@@ -3,6 +3,7 @@
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/search/kdtree.h>
+#include <pcl/segmentation/conditional_euclidean_clustering.h>
 #include <pcl/segmentation/extract_clusters.h>
 
 #include <Eigen/Eigenvalues>
@@ -281,6 +282,13 @@ Indices remove_outliers(const Cloud& cloud, const Indices& indices, int mean_k, 
   return out;
 }
 
+double chromaticity_distance(const pcl::PointXYZRGBA& a, const pcl::PointXYZRGBA& b) {
+  // +1 keeps black finite; it is far from every colour but black anyway.
+  const float sa = 1.f + a.r + a.g + a.b, sb = 1.f + b.r + b.g + b.b;
+  const float dr = a.r / sa - b.r / sb, dg = a.g / sa - b.g / sb, db = a.b / sa - b.b / sb;
+  return std::sqrt(dr * dr + dg * dg + db * db);
+}
+
 Clusters organised_clusters(const Cloud& organised, const Indices& indices,
                             const ClusterOptions& options) {
   const int w = static_cast<int>(organised.width), h = static_cast<int>(organised.height);
@@ -294,6 +302,7 @@ Clusters organised_clusters(const Cloud& organised, const Indices& indices,
   };
   const float tol2 = static_cast<float>(options.tolerance * options.tolerance);
   const int r = std::max(1, options.pixel_radius);
+  const bool by_colour = options.chromaticity_tolerance > 0;
   for (int i : indices) {
     const int u = i % w, v = i / w;
     const auto& p = organised[i];
@@ -307,6 +316,8 @@ Clusters organised_clusters(const Cloud& organised, const Indices& indices,
         const int j = (v + dv) * w + uu;
         if (parent[j] < 0) continue;
         if ((organised[j].getVector3fMap() - p.getVector3fMap()).squaredNorm() > tol2) continue;
+        if (by_colour && chromaticity_distance(organised[j], p) > options.chromaticity_tolerance)
+          continue;
         const int a = find(i), b = find(j);
         if (a != b) parent[std::max(a, b)] = std::min(a, b);
       }
@@ -338,17 +349,31 @@ Clusters euclidean_clusters(const Cloud& cloud, const Indices& indices,
                             const ClusterOptions& options) {
   if (indices.empty()) return {};
   auto input = borrow(cloud);
-  auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZRGBA>>();
-  tree->setInputCloud(input, share(indices));
-  pcl::EuclideanClusterExtraction<pcl::PointXYZRGBA> ece;
-  ece.setClusterTolerance(options.tolerance);
-  ece.setMinClusterSize(options.min_size);
-  ece.setMaxClusterSize(options.max_size);
-  ece.setSearchMethod(tree);
-  ece.setInputCloud(input);
-  ece.setIndices(share(indices));
   std::vector<pcl::PointIndices> found;
-  ece.extract(found);
+  if (options.chromaticity_tolerance > 0) {
+    pcl::ConditionalEuclideanClustering<pcl::PointXYZRGBA> cec;
+    cec.setClusterTolerance(static_cast<float>(options.tolerance));
+    cec.setMinClusterSize(options.min_size);
+    cec.setMaxClusterSize(options.max_size);
+    cec.setInputCloud(input);
+    cec.setIndices(share(indices));
+    const double tol = options.chromaticity_tolerance;
+    cec.setConditionFunction([tol](const pcl::PointXYZRGBA& a, const pcl::PointXYZRGBA& b, float) {
+      return chromaticity_distance(a, b) <= tol;
+    });
+    cec.segment(found);
+  } else {
+    auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZRGBA>>();
+    tree->setInputCloud(input, share(indices));
+    pcl::EuclideanClusterExtraction<pcl::PointXYZRGBA> ece;
+    ece.setClusterTolerance(options.tolerance);
+    ece.setMinClusterSize(options.min_size);
+    ece.setMaxClusterSize(options.max_size);
+    ece.setSearchMethod(tree);
+    ece.setInputCloud(input);
+    ece.setIndices(share(indices));
+    ece.extract(found);
+  }
   Clusters clusters;
   for (auto& c : found) clusters.push_back(std::move(c.indices));
   std::stable_sort(clusters.begin(), clusters.end(),

@@ -1,6 +1,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <numeric>
 #include <random>
 
 #include "scene_fixture.hpp"
@@ -44,6 +45,43 @@ TEST_CASE("overlapping spheres are one organised cluster") {
   ClusterOptions options;
   options.tolerance = 0.02;  // the test camera's pixels are 7 mm apart on the steep seam
   CHECK(organised_clusters(*cloud, objects, options).size() == 1);
+}
+
+TEST_CASE("overlapping spheres of different colours part by chromaticity, shaded or not") {
+  // Red beside yellow; the yellow one half as bright (shading keeps its chromaticity).
+  std::vector<fixture::Sphere> touching{{{0.50, 0.0, 0.04}, 0.04, 200, 20, 20},
+                                        {{0.57, 0.0, 0.04}, 0.04, 110, 100, 10}};
+  auto cloud = to_robot_frame(*fixture::render(touching, kCamera), kCamera);
+  auto plane = fit_plane(*cloud, finite_points(*cloud), PlaneOptions{});
+  REQUIRE(plane.ok());
+  const Indices objects = above_plane(*cloud, finite_points(*cloud), *plane, 0.005, 0.3);
+  ClusterOptions options;
+  options.tolerance = 0.02;
+  REQUIRE(organised_clusters(*cloud, objects, options).size() == 1);  // the test has teeth
+  options.chromaticity_tolerance = 0.1;
+  const Clusters parted = organised_clusters(*cloud, objects, options);
+  REQUIRE(parted.size() == 2);
+  for (const auto& part : parted) {
+    const auto& first = (*cloud)[part.front()];
+    for (int i : part) CHECK(chromaticity_distance((*cloud)[i], first) < 0.1);
+  }
+  // The same points without their image grid: the k-d tree path parts them too.
+  const auto loose = extract(*cloud, objects);
+  Indices all(loose->size());
+  std::iota(all.begin(), all.end(), 0);
+  CHECK(euclidean_clusters(*loose, all, options).size() == 2);
+  options.chromaticity_tolerance = 0;
+  CHECK(euclidean_clusters(*loose, all, options).size() == 1);
+}
+
+TEST_CASE("chromaticity ignores brightness, not hue") {
+  pcl::PointXYZRGBA red, dark_red, yellow;
+  red.r = 200, red.g = 20, red.b = 20;
+  dark_red.r = 100, dark_red.g = 10, dark_red.b = 10;
+  yellow.r = 200, yellow.g = 180, yellow.b = 20;
+  CHECK(chromaticity_distance(red, dark_red) < 0.01);
+  CHECK(chromaticity_distance(red, yellow) > 0.3);
+  CHECK(chromaticity_distance(red, red) == 0.0);
 }
 
 TEST_CASE("no plane in a box of scattered points; empty input is an error, not a crash") {

@@ -24,6 +24,20 @@ Eigen::Vector3d Measurement::from_frame(const Eigen::Vector3d& f, const TableFra
   return f.x() * axes.col(0) + f.y() * axes.col(1) + (f.z() - table.offset) * axes.col(2);
 }
 
+double flatness(const Cloud& points) {
+  if (points.size() < 3) return 0.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : points) mean += p.getVector3fMap().cast<double>();
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : points) {
+    const Eigen::Vector3d d = p.getVector3fMap().cast<double>() - mean;
+    cov += d * d.transpose();
+  }
+  const Eigen::Vector3d l = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues();
+  return l[1] > 0 ? std::sqrt(std::max(0.0, l[0]) / l[1]) : 0.0;
+}
+
 Measurement measure(const Cloud& points, const TableFrame& table, const MeasureOptions& options) {
   Measurement m;
   const Eigen::Vector3d up = table.up.normalized();
@@ -78,6 +92,7 @@ Measurement measure(const Cloud& points, const TableFrame& table, const MeasureO
   m.minor = percentile(b, 1 - q) - percentile(b, q);
   m.height = percentile(heights, 1 - q);
   m.shape = describe(points, table.camera.cast<float>(), options.descriptor);
+  m.flatness = flatness(points);
   return m;
 }
 

@@ -27,6 +27,7 @@ struct Measurement {
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();  // mean (lateral, depth) coordinates
   std::vector<float> colour;                           // perception::colour_histogram
   std::vector<float> shape;                            // global descriptor, may be empty
+  double flatness = 0;                                 // flatness() of the points
 
   // Frame coordinates (lateral, depth, height) of a point, and back.
   Eigen::Vector3d to_frame(const Eigen::Vector3d& p, const TableFrame& table) const;
@@ -38,6 +39,11 @@ struct MeasureOptions {
   DescriptorOptions descriptor;
   double percentile = 0.02;  // extents are taken between this and 1 - this
 };
+
+// How flat the points lie: the square root of their covariance's smallest over its
+// middle eigenvalue. 0 for a plane (a disc, a box face), about 0.5 for a fruit's
+// visible half; 0 for fewer than 3 points.
+double flatness(const Cloud& points);
 
 // An error-free measurement of at least 3 points (fewer give zero extents).
 Measurement measure(const Cloud& points, const TableFrame& table, const MeasureOptions& options);

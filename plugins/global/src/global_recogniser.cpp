@@ -97,6 +97,10 @@ class GlobalRecogniser final : public Recogniser {
         param_int("views", 60, 4, 2000, "rendered views per model"),
         param_double("view_min_elevation_deg", 10.0, -90.0, 90.0, "lowest view elevation (deg)"),
         param_doubles("scales", {0.8, 0.9, 1.0, 1.1, 1.2}, "model sizes the views stand for"),
+        param_double("colour_split", 0.1, 0.0, 1.0,
+                     "a cluster that matches nothing is parted where neighbouring points' "
+                     "chromaticities differ by more than this, each part then matched alone; "
+                     "0 = no colour split"),
         param_int("max_split", 1, 1, 8,
                   "most objects a cluster is split into by k-means when it matches nothing "
                   "(before the fallback); 1 = no split"),
@@ -115,6 +119,9 @@ class GlobalRecogniser final : public Recogniser {
                      "it (m)"),
         param_double("free_space_margin", 0.005, 0.0, 0.05,
                      "image neighbourhood (m at the point's depth) that must all see farther"),
+        param_double("min_flatness_ratio", 0.75, 0.0, 1.0,
+                     "objects whose points lie flatter than this share of their model's flattest "
+                     "view are unknown (a disc or box face fitted by a fruit's cap); 0 = no check"),
         param_double("max_free_space_violation", 0.15, 0.0, 1.0,
                      "objects with a larger fraction of contradicted model points are unknown; "
                      "0 = no check"),
@@ -134,6 +141,10 @@ class GlobalRecogniser final : public Recogniser {
         param_double("fallback_icp_distance", 0.008, 0.002, 0.05,
                      "correspondence distance of the fallback's ICP refinement (m): shorter than "
                      "the cshot recogniser's 12 mm, so a fit is not pulled onto a touching fruit"),
+        param_double("fallback_min_colour", 0.5, 0.0, 1.0,
+                     "fallback objects whose points' chromaticity agrees less with the model's "
+                     "(the fallback's colour score, 0..1) are refused: a blue box is no apple "
+                     "however well it fits; 0 = no check"),
         param_double("fallback_max_rmse", 0.003, 0.0, 0.1,
                      "fallback objects whose supporting points lie farther from the model (RMS, "
                      "m) are refused: a fruit fitted into a box, can or disc; 0 = no check"),
@@ -167,9 +178,12 @@ class GlobalRecogniser final : public Recogniser {
     cluster_.max_size = static_cast<int>(p.get_int("max_cluster_points"));
     max_distance_ = p.get_double("max_match_distance");
     max_split_ = static_cast<int>(p.get_int("max_split"));
+    colour_split_ = cluster_;
+    colour_split_.chromaticity_tolerance = p.get_double("colour_split");
     threads_ = static_cast<int>(p.get_int("threads"));
     explain_rounds_ = static_cast<int>(p.get_int("explain_rounds"));
     fallback_max_rmse_ = p.get_double("fallback_max_rmse");
+    fallback_min_colour_ = p.get_double("fallback_min_colour");
     explain_distance_ = p.get_double("explain_distance");
     icp_mode_ = p.get_string("icp");
     icp_.iterations = static_cast<int>(p.get_int("icp_iterations"));
@@ -182,6 +196,7 @@ class GlobalRecogniser final : public Recogniser {
     rest_max_tilt_deg_ = p.get_double("rest_max_tilt_deg");
     rest_rms_tolerance_ = p.get_double("rest_rms_tolerance");
     max_free_space_violation_ = p.get_double("max_free_space_violation");
+    min_flatness_ratio_ = p.get_double("min_flatness_ratio");
     auto kind = parse_descriptor(p.get_string("descriptor"));
     if (!kind) return kind.error();
     measure_.descriptor.kind = *kind;
@@ -213,6 +228,9 @@ class GlobalRecogniser final : public Recogniser {
         ViewLibrary::build(std::move(*library), views, measure_, weights, ctx.cache_dir, log());
     if (!built) return built.error();
     views_ = std::move(*built);
+    for (std::size_t m = 0; m < views_.library().models.size(); ++m)
+      log().debug("model {}: flattest view {:.3f}", views_.model(static_cast<int>(m)).id,
+                  views_.flattest_view(static_cast<int>(m)));
     log().info("{} model views ready in {:.0f} ms{}", views_.size(), ms_since(t0),
                views_.loaded_from_cache() ? " (cache)" : "");
     return configure_fallback(p.get_string("fallback"), p.get_double("fallback_min_support"),
@@ -318,14 +336,25 @@ class GlobalRecogniser final : public Recogniser {
     return c;
   }
 
-  // One cluster -> one or more candidates. A cluster that matches no view is tried
-  // as k = 2..max_split touching objects (k-means in 3D, so that a fruit resting on
-  // another is split off as well as one beside it); the smallest k whose parts all
-  // match wins, else it stays one unknown object.
+  // One cluster -> one or more candidates. A cluster that matches no view is parted
+  // where its colour changes (touching fruit of different colours, a fruit against a
+  // distractor), each part a candidate of its own, matched or not. A cluster of one
+  // colour is tried as k = 2..max_split touching objects (k-means in 3D, so that a
+  // fruit resting on another is split off as well as one beside it); the smallest k
+  // whose parts all match wins, else it stays one unknown object.
   std::vector<Candidate> classify(const Cloud& cloud, const pp::Indices& indices,
                                   const TableFrame& table) const {
     Candidate whole = match(cloud, indices, table);
-    if (whole.match.distance <= max_distance_ || max_split_ < 2) return {std::move(whole)};
+    if (whole.match.distance <= max_distance_) return {std::move(whole)};
+    if (colour_split_.chromaticity_tolerance > 0) {
+      const pp::Clusters parts = pp::cluster(cloud, indices, colour_split_);
+      if (parts.size() > 1) {
+        std::vector<Candidate> result;
+        for (const auto& part : parts) result.push_back(match(cloud, part, table));
+        return result;
+      }
+    }
+    if (max_split_ < 2) return {std::move(whole)};
     std::vector<Eigen::Vector3d> xy;
     xy.reserve(indices.size());
     for (int i : indices) xy.push_back(cloud[i].getVector3fMap().cast<double>());
@@ -392,6 +421,12 @@ class GlobalRecogniser final : public Recogniser {
     o.colour = pp::measure_colour(cloud, c.indices).word;
     if (!c.match.view || c.match.distance > max_distance_) return unknown();
     const View& v = *c.match.view;
+    o.extra["flatness"] = std::to_string(m.flatness);
+    if (too_flat(v.model, m.flatness)) {
+      log().debug("cluster of {} points flatter ({:.3f}) than any view of {}: unknown",
+                  c.indices.size(), m.flatness, views_.model(v.model).id);
+      return unknown();
+    }
     const auto& model = views_.model(v.model);
     if (log().should_log(spdlog::level::trace)) {
       std::string others;
@@ -566,13 +601,19 @@ class GlobalRecogniser final : public Recogniser {
       const double violation = free_space_violation(frame, table, model, d.pose, d.scale);
       // Its rmse is over the points within the pipeline's verify distance: the same
       // residual test as the views' fits, on that shorter reach.
-      if (!passes(1.0, violation, 0.0) || (fallback_max_rmse_ > 0 && d.rmse > fallback_max_rmse_)) {
-        log().debug("fallback's {} refused: free-space violation {:.3f}, rmse {:.4f}",
-                    views_.model(model).id, violation, d.rmse);
+      const double flat = d.support_points ? flatness(*d.support_points) : 1.0;
+      if (!passes(1.0, violation, 0.0) || (fallback_max_rmse_ > 0 && d.rmse > fallback_max_rmse_) ||
+          too_flat(model, flat) || d.colour < fallback_min_colour_) {
+        log().debug(
+            "fallback's {} refused: free-space violation {:.3f}, rmse {:.4f}, flatness {:.3f}, "
+            "colour {:.2f}",
+            views_.model(model).id, violation, d.rmse, flat, d.colour);
         continue;
       }
       SceneObject o = sortcell::localfeatures::to_scene_object(d, views_.model(model));
       o.extra["free_space_violation"] = std::to_string(violation);
+      o.extra["flatness"] = std::to_string(flat);
+      o.extra["colour_agreement"] = std::to_string(d.colour);
       o.extra["recognised_by"] = "fallback";
       objects.push_back(std::move(o));
       placed.push_back({model, d.pose, d.scale});
@@ -694,6 +735,14 @@ class GlobalRecogniser final : public Recogniser {
     f.inliers = r.inlier_fraction, f.rms = s * r.rms;
     f.violated = free_space_violation(frame, table, model, f.pose, s);
     return f;
+  }
+
+  // Points flatter than the model's flattest view by more than `min_flatness_ratio`
+  // are not that model: a disc or a box face that a round model's cap fits.
+  bool too_flat(int model, double flatness) const {
+    const double flattest = views_.flattest_view(model);
+    return min_flatness_ratio_ > 0 && std::isfinite(flattest) &&
+           flatness < min_flatness_ratio_ * flattest;
   }
 
   bool passes(const Fit& f) const { return passes(f.inliers, f.violated, f.rms); }
@@ -824,9 +873,12 @@ class GlobalRecogniser final : public Recogniser {
   std::size_t icp_points_ = 100;
   double max_distance_ = 2.5, min_scale_ = 0.8, max_scale_ = 1.2;
   int max_split_ = 1;
+  pp::ClusterOptions colour_split_;  // chromaticity_tolerance 0: no colour split
   int threads_ = 2;
   int explain_rounds_ = 1;
   double fallback_max_rmse_ = 0.003;
+  double fallback_min_colour_ = 0.5;
+  double min_flatness_ratio_ = 0.75;
   double explain_distance_ = 0.01;
 };
 

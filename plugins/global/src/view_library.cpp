@@ -11,7 +11,7 @@
 namespace sortcell::global {
 namespace {
 
-constexpr std::uint32_t kCacheVersion = 2;
+constexpr std::uint32_t kCacheVersion = 3;
 
 // FNV-1a over everything the views depend on: model ids, their clouds, the options.
 struct Hasher {
@@ -88,6 +88,7 @@ void write_cache(const std::filesystem::path& file, std::uint64_t key,
       put(out, m.axes), put(out, m.centroid);
       put_floats(out, m.colour);
       put_floats(out, m.shape);
+      put(out, m.flatness);
       put(out, v.R_frame_model), put(out, v.centre_offset);
     }
     if (!out) return;
@@ -112,6 +113,7 @@ bool read_cache(const std::filesystem::path& file, std::uint64_t key, std::size_
     if (!get(in, v.model) || v.model < 0 || static_cast<std::size_t>(v.model) >= models ||
         !get(in, m.height) || !get(in, m.major) || !get(in, m.minor) || !get(in, m.axes) ||
         !get(in, m.centroid) || !get_floats(in, m.colour) || !get_floats(in, m.shape) ||
+        !get(in, m.flatness) ||
         !get(in, v.R_frame_model) || !get(in, v.centre_offset))
       return false;
     views.push_back(std::move(v));
@@ -203,8 +205,11 @@ Result<ViewLibrary> ViewLibrary::build(scene::ModelLibrary library, const ViewOp
   }
   if (views.empty()) return make_error("no usable view of any model could be rendered");
 
-  for (const auto& v : views)
+  lib.flattest_.assign(library.models.size(), std::numeric_limits<double>::infinity());
+  for (const auto& v : views) {
     lib.shape_bins_ = std::max(lib.shape_bins_, v.measurement.shape.size());
+    lib.flattest_[v.model] = std::min(lib.flattest_[v.model], v.measurement.flatness);
+  }
   auto index = std::make_unique<Index>();
   for (const auto& v : views)
     for (double s : options.scales) {

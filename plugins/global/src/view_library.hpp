@@ -61,6 +61,8 @@ class ViewLibrary {
   const scene::ObjectModel& model(int index) const { return library_.models[index]; }
   const ModelAligner& aligner(int index) const { return aligners_[index]; }
   double model_bottom(int index) const { return bottoms_[index]; }
+  // The smallest flatness of the model's views (infinite when it has none).
+  double flattest_view(int index) const { return flattest_[index]; }
   std::size_t size() const { return views_.size(); }
   bool loaded_from_cache() const { return from_cache_; }
 
@@ -68,6 +70,7 @@ class ViewLibrary {
   struct Index;
   scene::ModelLibrary library_;
   std::vector<double> bottoms_;
+  std::vector<double> flattest_;
   std::vector<ModelAligner> aligners_;
   std::vector<View> views_;
   MeasureOptions measure_;

@@ -41,20 +41,29 @@ struct GlobalTraits {
   static double position_tolerance() { return 0.005; }
 };
 
-// `unchecked` names the red object in `frame` an apple (the test has teeth);
-// `checked` reports it only as unknown, and still names the red ball at `pose`.
-void check_refused(sortcell::Recogniser& unchecked, sortcell::Recogniser& checked,
+// `global` configured with `params` (the test library, 24 views, then `others`:
+// the checks that are not under test turned off) names the object in `frame` an
+// apple once `check_off` turns the check under test off too (the test has teeth);
+// with that check on it reports the object only as unknown, and still names the red
+// ball at `pose`.
+void check_refused(const std::string& others, const std::string& check_off,
                    const sortcell::Frame& frame, const Eigen::Isometry3d& pose) {
   using namespace sortcell::conformance;
-  auto without = unchecked.recognise(frame);
+  auto lib = open_library(GlobalTraits::library());
+  TestEnvironment env;
+  const std::string params =
+      "{models: '" + test_model_library().string() + "', views: 24, " + others;
+  auto unchecked = configured<sortcell::Recogniser>(*lib, env, params + ", " + check_off + "}");
+  auto checked = configured<sortcell::Recogniser>(*lib, env, params + "}");
+  auto without = unchecked->recognise(frame);
   REQUIRE(without.ok());
   REQUIRE(named(*without).size() == 1);
   CHECK(named(*without)[0].name == "apple");
-  auto with = checked.recognise(frame);
+  auto with = checked->recognise(frame);
   REQUIRE(with.ok());
   CHECK(named(*with).empty());
   CHECK(with->objects.size() == 1);  // still reported, as unknown
-  auto ball = checked.recognise(make_frame(render_frame(test_apple().get(), pose, true), "ball"));
+  auto ball = checked->recognise(make_frame(render_frame(test_apple().get(), pose, true), "ball"));
   REQUIRE(ball.ok());
   REQUIRE(named(*ball).size() == 1);
   CHECK(named(*ball)[0].name == "apple");
@@ -165,20 +174,15 @@ TEST_CASE("two touching objects in one cluster are reported as two") {
 TEST_CASE("a flat object of the model's colour and footprint is unknown: free space") {
   using namespace sortcell;
   using namespace sortcell::conformance;
-  auto lib = open_library(GlobalTraits::library());
-  TestEnvironment env;
-  // Sizes nearly ignored (size_sigma 1) and no residual checks: only the free-space
-  // check can tell a red disc 3 cm high from the 7.2 cm red ball, whose fitted top
-  // would stand where the camera sees the table.
-  const std::string params = "{models: '" + test_model_library().string() +
-                             "', views: 24, size_sigma: 1.0, icp_max_rms: 0, fallback_max_rmse: 0";
-  auto unchecked = configured<Recogniser>(*lib, env, params + ", max_free_space_violation: 0}");
-  auto checked = configured<Recogniser>(*lib, env, params + "}");
+  // Sizes nearly ignored (size_sigma 1) and no residual or flatness checks: only the
+  // free-space check can tell a red disc 3 cm high from the 7.2 cm red ball, whose
+  // fitted top would stand where the camera sees the table.
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = Eigen::Vector3d(0.55, 0.05, 0.0);
   auto disc = ellipsoid(0.04, 0.04, 0.015, 200, 30, 30);
   const Frame frame = make_frame(render_frame(disc.get(), pose, true), "disc");
-  check_refused(*unchecked, *checked, frame, pose);  // size and colour alone say apple
+  check_refused("size_sigma: 1.0, icp_max_rms: 0, fallback_max_rmse: 0, min_flatness_ratio: 0",
+                "max_free_space_violation: 0", frame, pose);  // size and colour alone say apple
 }
 
 TEST_CASE("a ball resting on another: the views name one at most, the fallback both") {
@@ -248,12 +252,8 @@ sortcell::Cloud::Ptr box(double a, double b, double c, std::uint8_t r, std::uint
 TEST_CASE("a box of the model's colour and size is not named: the fit's residual") {
   using namespace sortcell;
   using namespace sortcell::conformance;
-  auto lib = open_library(GlobalTraits::library());
-  TestEnvironment env;
   // Sizes nearly ignored and no free-space check: only the residual of the fitted
   // ball tells a red box from the red ball.
-  const std::string params = "{models: '" + test_model_library().string() +
-                             "', views: 24, size_sigma: 1.0, max_free_space_violation: 0";
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = Eigen::Vector3d(0.55, 0.05, 0.0);
   pose.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -261,55 +261,127 @@ TEST_CASE("a box of the model's colour and size is not named: the fit's residual
   const Frame frame = make_frame(render_frame(red_box.get(), pose, true), "box");
   for (const char* fallback : {"none", "cshot"}) {
     CAPTURE(fallback);
-    const std::string these = params + ", fallback: " + fallback;
-    auto unchecked =
-        configured<Recogniser>(*lib, env, these + ", icp_max_rms: 0, fallback_max_rmse: 0}");
-    auto checked = configured<Recogniser>(*lib, env, these + "}");
-    check_refused(*unchecked, *checked, frame, pose);  // without the tests the box is an apple
+    check_refused(
+        std::string("size_sigma: 1.0, max_free_space_violation: 0, fallback: ") + fallback,
+        "icp_max_rms: 0, fallback_max_rmse: 0", frame, pose);
   }
 }
+
+namespace {
+
+// Ball, rod, ball in a row, touching: one cluster no view describes. The balls are
+// red, the rod green.
+struct Row {
+  sortcell::Cloud::Ptr apple = sortcell::conformance::test_apple();
+  sortcell::Cloud::Ptr banana = sortcell::conformance::test_banana();
+  std::vector<std::pair<const sortcell::Cloud*, Eigen::Vector3d>> row{
+      {apple.get(), {0.55, 0.0, 0}},
+      {banana.get(), {0.55, 0.06, 0}},
+      {apple.get(), {0.55, 0.12, 0}}};
+  sortcell::Frame frame;
+
+  Row() {
+    sortcell::Cloud all;
+    for (const auto& [model, at] : row)
+      for (auto p : *model) {
+        p.getVector3fMap() += at.cast<float>();
+        all.push_back(p);
+      }
+    frame = sortcell::conformance::make_frame(
+        sortcell::conformance::render_frame(&all, Eigen::Isometry3d::Identity(), true), "row");
+  }
+
+  // Two apples and a banana, each within 2 cm of one of the row's.
+  void check(const std::vector<sortcell::SceneObject>& objects) const {
+    REQUIRE(objects.size() == 3);
+    int apples = 0;
+    for (const auto& o : objects) {
+      apples += o.name == "apple";
+      const Eigen::Vector3d box =
+          o.name == "apple" ? Eigen::Vector3d(0, 0, 0.036) : Eigen::Vector3d(0, 0, 0.02);
+      double d = 1;
+      for (const auto& [model, at] : row)
+        if ((model == apple.get()) == (o.name == "apple"))
+          d = std::min(d, (o.pose.translation() - (at + box)).norm());
+      INFO(o.name << " found at " << o.pose.translation().transpose());
+      CHECK(d < 0.02);
+    }
+    CHECK(apples == 2);
+  }
+};
+
+}  // namespace
 
 TEST_CASE("what the fallback's objects leave unexplained is recognised again") {
   using namespace sortcell;
   using namespace sortcell::conformance;
   auto lib = open_library(GlobalTraits::library());
   TestEnvironment env;
-  const std::string params = "{models: '" + test_model_library().string() + "', views: 24";
+  // No colour split: the row is one cluster of several colours, which the split
+  // (next test) would part before the fallback sees it.
+  const std::string params =
+      "{models: '" + test_model_library().string() + "', views: 24, colour_split: 0";
   auto once = configured<Recogniser>(*lib, env, params + ", explain_rounds: 0}");
   auto again = configured<Recogniser>(*lib, env, params + "}");
-  // Ball, rod, ball in a row, touching: one cluster no view describes.
-  const auto apple = test_apple();
-  const auto banana = test_banana();
-  const std::vector<std::pair<const Cloud*, Eigen::Vector3d>> row{{apple.get(), {0.55, 0.0, 0}},
-                                                                  {banana.get(), {0.55, 0.06, 0}},
-                                                                  {apple.get(), {0.55, 0.12, 0}}};
-  Cloud all;
-  for (const auto& [model, at] : row)
-    for (auto p : *model) {
-      p.getVector3fMap() += at.cast<float>();
-      all.push_back(p);
-    }
-  const Frame frame = make_frame(render_frame(&all, Eigen::Isometry3d::Identity(), true), "row");
-  auto first = once->recognise(frame);
+  const Row row;
+  auto first = once->recognise(row.frame);
   REQUIRE(first.ok());
   CHECK(named(*first).size() < 3);  // the test has teeth: the fallback alone misses some
-  auto result = again->recognise(frame);
+  auto result = again->recognise(row.frame);
   REQUIRE(result.ok());
-  const auto objects = named(*result);
-  REQUIRE(objects.size() == 3);
-  int apples = 0, explained = 0;
-  for (const auto& o : objects) {
-    apples += o.name == "apple";
+  row.check(named(*result));
+  int explained = 0;
+  for (const auto& o : named(*result))
     explained += o.extra.count("recognised_by") && o.extra.at("recognised_by") == "explain";
-    const Eigen::Vector3d box =
-        o.name == "apple" ? Eigen::Vector3d(0, 0, 0.036) : Eigen::Vector3d(0, 0, 0.02);
-    double d = 1;
-    for (const auto& [model, at] : row)
-      if ((model == apple.get()) == (o.name == "apple"))
-        d = std::min(d, (o.pose.translation() - (at + box)).norm());
-    INFO(o.name << " found at " << o.pose.translation().transpose());
-    CHECK(d < 0.02);
-  }
-  CHECK(apples == 2);
   CHECK(explained >= 1);
+}
+
+TEST_CASE("touching objects of different colours are parted by colour before matching") {
+  using namespace sortcell;
+  using namespace sortcell::conformance;
+  auto lib = open_library(GlobalTraits::library());
+  TestEnvironment env;
+  // Views only: what names the three is the split, not the fallback.
+  const std::string params =
+      "{models: '" + test_model_library().string() + "', views: 24, fallback: none";
+  auto whole = configured<Recogniser>(*lib, env, params + ", colour_split: 0}");
+  auto parted = configured<Recogniser>(*lib, env, params + "}");
+  const Row row;
+  auto unsplit = whole->recognise(row.frame);
+  REQUIRE(unsplit.ok());
+  CHECK(named(*unsplit).empty());  // the test has teeth: no view is the whole row
+  auto result = parted->recognise(row.frame);
+  REQUIRE(result.ok());
+  row.check(named(*result));
+}
+
+TEST_CASE("a flat disc leaning on the table is not named: flatness") {
+  using namespace sortcell;
+  using namespace sortcell::conformance;
+  // Sizes nearly ignored and neither residual nor free-space checks: only its
+  // flatness tells a red disc, tilted so that its face shows a ball's footprint,
+  // from the red ball.
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0.55, 0.05, 0.0);
+  Eigen::Isometry3d leaning = pose;
+  leaning.linear() = Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  leaning.translation().z() = 0.03;
+  auto disc = ellipsoid(0.045, 0.045, 0.003, 200, 30, 30);
+  const Frame frame = make_frame(render_frame(disc.get(), leaning, true), "leaning disc");
+  check_refused(
+      "size_sigma: 1.0, icp_max_rms: 0, fallback_max_rmse: 0, max_free_space_violation: 0, "
+      "icp_min_inliers: 0",
+      "min_flatness_ratio: 0", frame, pose);
+}
+
+TEST_CASE("a ball of another colour that the fallback fits is not named: colour") {
+  using namespace sortcell;
+  using namespace sortcell::conformance;
+  // The views refuse the blue ball (a short match distance), so the fallback sees
+  // it; its shape is the apple's, and only its colour is not.
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0.55, 0.05, 0.0);
+  auto blue = ellipsoid(0.04, 0.04, 0.036, 30, 40, 200);
+  const Frame frame = make_frame(render_frame(blue.get(), pose, true), "blue ball");
+  check_refused("max_match_distance: 1.0", "fallback_min_colour: 0", frame, pose);
 }

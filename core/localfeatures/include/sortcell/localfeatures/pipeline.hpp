@@ -121,6 +121,7 @@ struct Detection {
   double support = 0.0;                                    // fraction of the region explained
   double visible = 0.0;                                    // fraction of the visible model found
   double rmse = 0.0;                                       // of the supporting points (m)
+  double colour = 1.0;  // 0..1 chromaticity agreement with the model (1: model has no colour)
   Eigen::Vector3d mean_rgb = Eigen::Vector3d::Zero();      // 0..1, of the supporting scene points
   Cloud::Ptr support_points;  // the scene points (robot frame) that support it
 };

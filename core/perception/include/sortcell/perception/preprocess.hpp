@@ -111,10 +111,18 @@ struct ClusterOptions {
   int pixel_radius = 2;      // organised clusters: neighbourhood on the image grid (pixels)
   int min_size = 30;         // clusters with fewer points are dropped
   int max_size = 200000;     // clusters with more points are dropped
+  // Neighbours whose chromaticity (r, g, b over their sum, which shading scales away)
+  // differs by more than this do not join: touching fruit of different colours part.
+  // 0 = colour is ignored.
+  double chromaticity_tolerance = 0.0;
 };
 
+// Euclidean distance between the chromaticities (r, g, b) / (r + g + b) of two points.
+double chromaticity_distance(const pcl::PointXYZRGBA& a, const pcl::PointXYZRGBA& b);
+
 // Connected components on the image grid of an organised cloud: two selected pixels
-// within `pixel_radius` of each other join when their 3D distance is below `tolerance`.
+// within `pixel_radius` of each other join when their 3D distance is below `tolerance`
+// (and their chromaticities are close, when `chromaticity_tolerance` is set).
 // Linear in the number of points. Clusters are sorted by size, largest first.
 Clusters organised_clusters(const Cloud& organised, const Indices& indices,
                             const ClusterOptions& options);
