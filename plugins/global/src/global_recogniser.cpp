@@ -737,8 +737,8 @@ class GlobalRecogniser final : public Recogniser {
     return f;
   }
 
-  // Points flatter than the model's flattest view by more than `min_flatness_ratio`
-  // are not that model: a disc or a box face that a round model's cap fits.
+  // Points flatter than `min_flatness_ratio` times the model's flattest view are not
+  // that model: a disc or a box face that a round model's cap fits.
   bool too_flat(int model, double flatness) const {
     const double flattest = views_.flattest_view(model);
     return min_flatness_ratio_ > 0 && std::isfinite(flattest) &&
