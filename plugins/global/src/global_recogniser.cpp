@@ -92,7 +92,7 @@ class GlobalRecogniser final : public Recogniser {
         param_double("colour_weight", 2.0, 0.0, 100.0, "weight of the colour histogram distance"),
         param_int("hue_bins", 36, 4, 72, "hue bins of the colour histogram (360 / bins degrees)"),
         param_double("shape_weight", 1.0, 0.0, 100.0, "weight of the shape descriptor distance"),
-        param_double("max_match_distance", 2.5, 0.01, 100.0,
+        param_double("max_match_distance", 1.25, 0.01, 100.0,
                      "embedding distance above which a cluster is unknown"),
         param_int("views", 60, 4, 2000, "rendered views per model"),
         param_double("view_min_elevation_deg", 10.0, -90.0, 90.0, "lowest view elevation (deg)"),
@@ -871,7 +871,7 @@ class GlobalRecogniser final : public Recogniser {
   double max_free_space_violation_ = 0.15;
   double rest_max_tilt_deg_ = 20, rest_rms_tolerance_ = 0.25;
   std::size_t icp_points_ = 100;
-  double max_distance_ = 2.5, min_scale_ = 0.8, max_scale_ = 1.2;
+  double max_distance_ = 1.25, min_scale_ = 0.8, max_scale_ = 1.2;
   int max_split_ = 1;
   pp::ClusterOptions colour_split_;  // chromaticity_tolerance 0: no colour split
   int threads_ = 2;

@@ -341,9 +341,11 @@ TEST_CASE("touching objects of different colours are parted by colour before mat
   using namespace sortcell::conformance;
   auto lib = open_library(GlobalTraits::library());
   TestEnvironment env;
-  // Views only: what names the three is the split, not the fallback.
-  const std::string params =
-      "{models: '" + test_model_library().string() + "', views: 24, fallback: none";
+  // Views only: what names the three is the split, not the fallback. Where the parts
+  // touch, each hides a little of the other, so the views match less closely than the
+  // default distance (which leaves such parts to the fallback) asks.
+  const std::string params = "{models: '" + test_model_library().string() +
+                             "', views: 24, fallback: none, max_match_distance: 2.5";
   auto whole = configured<Recogniser>(*lib, env, params + ", colour_split: 0}");
   auto parted = configured<Recogniser>(*lib, env, params + "}");
   const Row row;
