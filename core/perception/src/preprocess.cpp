@@ -283,10 +283,10 @@ Indices remove_outliers(const Cloud& cloud, const Indices& indices, int mean_k, 
 }
 
 double chromaticity_distance(const pcl::PointXYZRGBA& a, const pcl::PointXYZRGBA& b) {
+  const Eigen::Vector3f ca = Eigen::Vector3i(a.r, a.g, a.b).cast<float>();
+  const Eigen::Vector3f cb = Eigen::Vector3i(b.r, b.g, b.b).cast<float>();
   // +1 keeps black finite; it is far from every colour but black anyway.
-  const float sa = 1.f + a.r + a.g + a.b, sb = 1.f + b.r + b.g + b.b;
-  const float dr = a.r / sa - b.r / sb, dg = a.g / sa - b.g / sb, db = a.b / sa - b.b / sb;
-  return std::sqrt(dr * dr + dg * dg + db * db);
+  return (ca / (1.f + ca.sum()) - cb / (1.f + cb.sum())).norm();
 }
 
 Clusters organised_clusters(const Cloud& organised, const Indices& indices,
