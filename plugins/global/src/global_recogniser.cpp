@@ -93,7 +93,8 @@ class GlobalRecogniser final : public Recogniser {
         param_int("hue_bins", 36, 4, 72, "hue bins of the colour histogram (360 / bins degrees)"),
         param_double("shape_weight", 1.0, 0.0, 100.0, "weight of the shape descriptor distance"),
         param_double("max_match_distance", 1.25, 0.01, 100.0,
-                     "embedding distance above which a cluster is unknown"),
+                     "embedding distance above which the views do not name a cluster (it is "
+                     "then parted by colour, else left to the fallback)"),
         param_int("views", 60, 4, 2000, "rendered views per model"),
         param_double("view_min_elevation_deg", 10.0, -90.0, 90.0, "lowest view elevation (deg)"),
         param_doubles("scales", {0.8, 0.9, 1.0, 1.1, 1.2}, "model sizes the views stand for"),
@@ -714,11 +715,11 @@ class GlobalRecogniser final : public Recogniser {
     return std::atan2(major.y(), major.x());
   }
 
-  // rms: of the fit's inliers (m). A fruit model fitted to a fruit leaves about the
-  // sensor's noise; fitted to a box or a can, whose faces and edges it cannot follow,
-  // its inliers spread over the whole correspondence distance.
   // A fitted pose with the figures its checks read: the share of the cluster's points
-  // near the model, its contradicted share of model points, the inliers' RMS (m).
+  // near the model, its contradicted share of model points, the inliers' RMS (m). A
+  // fruit model fitted to a fruit leaves about the sensor's noise in `rms`; fitted to a
+  // box or a can, whose faces and edges it cannot follow, its inliers spread over the
+  // whole correspondence distance.
   struct Fit {
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     double inliers = 1.0, violated = 0.0, rms = 0.0;
