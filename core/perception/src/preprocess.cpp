@@ -350,13 +350,17 @@ Clusters euclidean_clusters(const Cloud& cloud, const Indices& indices,
   if (indices.empty()) return {};
   auto input = borrow(cloud);
   std::vector<pcl::PointIndices> found;
+  // The two PCL classes share these setters, not a base class that has them.
+  auto configure = [&](auto& clustering) {
+    clustering.setClusterTolerance(options.tolerance);  // a float for the conditional one
+    clustering.setMinClusterSize(options.min_size);
+    clustering.setMaxClusterSize(options.max_size);
+    clustering.setInputCloud(input);
+    clustering.setIndices(share(indices));
+  };
   if (options.chromaticity_tolerance > 0) {
     pcl::ConditionalEuclideanClustering<pcl::PointXYZRGBA> cec;
-    cec.setClusterTolerance(static_cast<float>(options.tolerance));
-    cec.setMinClusterSize(options.min_size);
-    cec.setMaxClusterSize(options.max_size);
-    cec.setInputCloud(input);
-    cec.setIndices(share(indices));
+    configure(cec);
     const double tol = options.chromaticity_tolerance;
     cec.setConditionFunction([tol](const pcl::PointXYZRGBA& a, const pcl::PointXYZRGBA& b, float) {
       return chromaticity_distance(a, b) <= tol;
@@ -366,12 +370,8 @@ Clusters euclidean_clusters(const Cloud& cloud, const Indices& indices,
     auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZRGBA>>();
     tree->setInputCloud(input, share(indices));
     pcl::EuclideanClusterExtraction<pcl::PointXYZRGBA> ece;
-    ece.setClusterTolerance(options.tolerance);
-    ece.setMinClusterSize(options.min_size);
-    ece.setMaxClusterSize(options.max_size);
+    configure(ece);
     ece.setSearchMethod(tree);
-    ece.setInputCloud(input);
-    ece.setIndices(share(indices));
     ece.extract(found);
   }
   Clusters clusters;
