@@ -107,12 +107,16 @@ class GlobalRecogniser final : public Recogniser {
                   "(before the fallback); 1 = no split"),
         param_string("icp", "all", "which models get their pose fitted by ICP",
                      {"none", "asymmetric", "all"}),
-        param_int("icp_iterations", 15, 1, 200, "ICP iterations"),
-        param_int("icp_points", 100, 10, 100000, "cluster points (evenly spread) the ICP fits"),
+        param_int("icp_iterations", 8, 1, 200, "ICP iterations"),
+        param_int("icp_points", 200, 10, 100000, "cluster points (evenly spread) the ICP fits"),
+        param_string("icp_metric", "plane",
+                     "what ICP minimises: distances to the nearest model "
+                     "points, or to the model's tangent planes there",
+                     {"point", "plane"}),
         param_double("icp_max_distance", 0.01, 0.001, 0.1, "ICP correspondence distance (m)"),
         param_double("icp_min_inliers", 0.6, 0.0, 1.0,
                      "refined objects with fewer cluster points near the model are unknown"),
-        param_double("icp_max_rms", 0.0035, 0.0, 0.1,
+        param_double("icp_max_rms", 0.0027, 0.0, 0.1,
                      "refined objects whose inliers lie farther from the model (RMS, m) are "
                      "unknown: a box or can fitted by a fruit model; 0 = no check"),
         param_double("free_space_tolerance", 0.01, 0.001, 0.1,
@@ -189,6 +193,7 @@ class GlobalRecogniser final : public Recogniser {
     icp_mode_ = p.get_string("icp");
     icp_.iterations = static_cast<int>(p.get_int("icp_iterations"));
     icp_points_ = static_cast<std::size_t>(p.get_int("icp_points"));
+    icp_.point_to_plane = p.get_string("icp_metric") == "plane";
     icp_.max_distance = p.get_double("icp_max_distance");
     icp_min_inliers_ = p.get_double("icp_min_inliers");
     icp_max_rms_ = p.get_double("icp_max_rms");
@@ -867,11 +872,11 @@ class GlobalRecogniser final : public Recogniser {
   ViewLibrary views_;
   bool crop_ = true;
   double plane_max_offset_ = 0.05, max_height_ = 0.3, min_height_ = 0.006;
-  double icp_min_inliers_ = 0.6, icp_max_rms_ = 0.0035;
+  double icp_min_inliers_ = 0.6, icp_max_rms_ = 0.0027;
   double free_space_tolerance_ = 0.01, free_space_margin_ = 0.005;
   double max_free_space_violation_ = 0.15;
   double rest_max_tilt_deg_ = 20, rest_rms_tolerance_ = 0.25;
-  std::size_t icp_points_ = 100;
+  std::size_t icp_points_ = 200;
   double max_distance_ = 1.25, min_scale_ = 0.8, max_scale_ = 1.2;
   int max_split_ = 1;
   pp::ClusterOptions colour_split_;  // chromaticity_tolerance 0: no colour split

@@ -1,5 +1,7 @@
 #include "icp.hpp"
 
+#include <pcl/features/normal_3d.h>
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <mutex>
@@ -36,6 +38,57 @@ Eigen::Matrix4d align_about_axis(const Eigen::Matrix3Xd& a, const Eigen::Matrix3
   return T.matrix();
 }
 
+// One Gauss-Newton step of the point-to-plane metric: the small motion (rotation
+// about a's centroid, then translation) that minimises sum (n_i . (a_i' - b_i))^2.
+// The rotation is free, about `axis` only (when nonzero), or none (rotate false).
+// Slightly damped: about a sphere's centre the rotation is unobservable and stays put.
+Eigen::Matrix4d point_to_plane_step(const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b,
+                                    const Eigen::Matrix3Xd& n, bool rotate,
+                                    const Eigen::Vector3d& axis) {
+  const Eigen::Vector3d centre = a.rowwise().mean();
+  const int k = !rotate ? 3 : axis.isZero() ? 6 : 4;
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(k, k);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(k);
+  Eigen::VectorXd J(k);
+  for (Eigen::Index i = 0; i < a.cols(); ++i) {
+    const Eigen::Vector3d p = a.col(i) - centre, normal = n.col(i);
+    const Eigen::Vector3d turn = p.cross(normal);
+    if (k == 6)
+      J << turn, normal;
+    else if (k == 4)
+      J << turn.dot(axis), normal;
+    else
+      J << normal;
+    H.noalias() += J * J.transpose();
+    g.noalias() += J * normal.dot(a.col(i) - b.col(i));
+  }
+  H.diagonal().array() += 1e-6 * H.trace() / k + 1e-12;
+  const Eigen::VectorXd x = H.ldlt().solve(-g);
+  Eigen::Vector3d omega = Eigen::Vector3d::Zero();
+  if (k == 6) omega = x.head<3>();
+  if (k == 4) omega = x[0] * axis;
+  Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
+  if (omega.norm() > 0)
+    step.linear() = Eigen::AngleAxisd(omega.norm(), omega.normalized()).toRotationMatrix();
+  step.translation() = centre - step.linear() * centre + x.tail<3>();
+  return step.matrix();
+}
+
+// Unit normals of the model's surface at its points (PCL, 12 nearest neighbours);
+// zero where the neighbourhood is degenerate, so such a point adds nothing.
+std::vector<Eigen::Vector3f> surface_normals(const Cloud::ConstPtr& model) {
+  pcl::NormalEstimation<pcl::PointXYZRGBA, pcl::Normal> estimation;
+  estimation.setInputCloud(model);
+  estimation.setKSearch(12);
+  pcl::PointCloud<pcl::Normal> normals;
+  estimation.compute(normals);
+  std::vector<Eigen::Vector3f> out(normals.size(), Eigen::Vector3f::Zero());
+  for (std::size_t i = 0; i < normals.size(); ++i)
+    if (normals[i].getNormalVector3fMap().allFinite())
+      out[i] = normals[i].getNormalVector3fMap().normalized();
+  return out;
+}
+
 }  // namespace
 
 struct ModelAligner::Impl {
@@ -45,6 +98,9 @@ struct ModelAligner::Impl {
   // start-up stays short, and models that never appear cost nothing.
   mutable std::once_flag grid_built;
   mutable NearestGrid grid;
+  // Built on the first point-to-plane fit (about 10 ms a fruit model).
+  mutable std::once_flag normals_built;
+  mutable std::vector<Eigen::Vector3f> normals;
 
   // PointIndex::nearest, the grid first.
   void nearest(std::vector<float>& queries, std::vector<int>& nn, std::vector<float>& d2) const;
@@ -90,7 +146,12 @@ IcpResult ModelAligner::align(const Cloud& source, const IcpOptions& options) co
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   std::vector<float> query(3 * m), d2(m);
   std::vector<int> nn(m);
-  Eigen::Matrix3Xd a(3, m), b(3, m);
+  Eigen::Matrix3Xd a(3, m), b(3, m), normal;
+  if (options.point_to_plane) {
+    std::call_once(impl_->normals_built,
+                   [this] { impl_->normals = surface_normals(impl_->model); });
+    normal.resize(3, static_cast<Eigen::Index>(m));
+  }
   for (int it = 0; it < options.iterations; ++it) {
     // Coarse to fine: the first third of the iterations reach 3x farther, the
     // second 1.5x, so an initial guess a centimetre or two off still converges.
@@ -109,6 +170,8 @@ IcpResult ModelAligner::align(const Cloud& source, const IcpOptions& options) co
       if (nn[i] < 0 || d2[i] > max2) continue;
       a.col(n) = Eigen::Vector3f(query[3 * i], query[3 * i + 1], query[3 * i + 2]).cast<double>();
       b.col(n) = (*impl_->model)[static_cast<std::size_t>(nn[i])].getVector3fMap().cast<double>();
+      if (options.point_to_plane)
+        normal.col(n) = impl_->normals[static_cast<std::size_t>(nn[i])].cast<double>();
       sum2 += d2[i];
       sum += std::sqrt(d2[i]);
       ++n;
@@ -118,7 +181,10 @@ IcpResult ModelAligner::align(const Cloud& source, const IcpOptions& options) co
     result.cost = (sum + std::sqrt(max2) * static_cast<double>(m - n)) / m;
     if (n < 3) break;
     Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
-    if (options.rotate && !options.axis.isZero()) {
+    if (options.point_to_plane) {
+      step.matrix() = point_to_plane_step(a.leftCols(n), b.leftCols(n), normal.leftCols(n),
+                                          options.rotate, options.axis);
+    } else if (options.rotate && !options.axis.isZero()) {
       step.matrix() = align_about_axis(a.leftCols(n), b.leftCols(n), options.axis);
     } else if (options.rotate) {
       step.matrix() = Eigen::umeyama(a.leftCols(n), b.leftCols(n), false);

@@ -17,6 +17,10 @@ struct IcpOptions {
   // With rotate: turn only about this unit axis (model frame), e.g. the table's normal
   // for an object resting on it. Zero: any rotation.
   Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+  // Minimise the distances to the model's tangent planes at the nearest points instead
+  // of to the points themselves: not bound to the model's point spacing, so the fit
+  // does not snap to the model's samples and converges in fewer iterations.
+  bool point_to_plane = false;
 };
 
 struct IcpResult {

@@ -22,6 +22,6 @@ add_test(NAME global_nearest_grid_test COMMAND global_nearest_grid_test)
 
 add_executable(global_icp_test test_icp.cpp ../src/icp.cpp ../src/nearest_grid.cpp)
 target_link_libraries(global_icp_test PRIVATE sortcell::conformance sortcell::scene
-                      sortcell::perception)
+                      sortcell::perception pcl_features pcl_search pcl_kdtree)
 sortcell_target_defaults(global_icp_test)
 add_test(NAME global_icp_test COMMAND global_icp_test)

@@ -174,15 +174,17 @@ TEST_CASE("two touching objects in one cluster are reported as two") {
 TEST_CASE("a flat object of the model's colour and footprint is unknown: free space") {
   using namespace sortcell;
   using namespace sortcell::conformance;
-  // Sizes nearly ignored (size_sigma 1) and no residual or flatness checks: only the
-  // free-space check can tell a red disc 3 cm high from the 7.2 cm red ball, whose
-  // fitted top would stand where the camera sees the table.
+  // Sizes nearly ignored (size_sigma 1) and no residual, inlier or flatness checks:
+  // only the free-space check can tell a red disc 3 cm high from the 7.2 cm red ball,
+  // whose fitted top would stand where the camera sees the table.
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = Eigen::Vector3d(0.55, 0.05, 0.0);
   auto disc = ellipsoid(0.04, 0.04, 0.015, 200, 30, 30);
   const Frame frame = make_frame(render_frame(disc.get(), pose, true), "disc");
-  check_refused("size_sigma: 1.0, icp_max_rms: 0, fallback_max_rmse: 0, min_flatness_ratio: 0",
-                "max_free_space_violation: 0", frame, pose);  // size and colour alone say apple
+  check_refused(
+      "size_sigma: 1.0, icp_max_rms: 0, fallback_max_rmse: 0, min_flatness_ratio: 0, "
+      "icp_min_inliers: 0",
+      "max_free_space_violation: 0", frame, pose);  // size and colour alone say apple
 }
 
 TEST_CASE("a ball resting on another: the views name one at most, the fallback both") {
@@ -253,7 +255,7 @@ TEST_CASE("a box of the model's colour and size is not named: the fit's residual
   using namespace sortcell;
   using namespace sortcell::conformance;
   // Sizes nearly ignored and no free-space check: only the residual of the fitted
-  // ball tells a red box from the red ball.
+  // ball (its inliers' RMS and share) tells a red box from the red ball.
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = Eigen::Vector3d(0.55, 0.05, 0.0);
   pose.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -263,7 +265,7 @@ TEST_CASE("a box of the model's colour and size is not named: the fit's residual
     CAPTURE(fallback);
     check_refused(
         std::string("size_sigma: 1.0, max_free_space_violation: 0, fallback: ") + fallback,
-        "icp_max_rms: 0, fallback_max_rmse: 0", frame, pose);
+        "icp_max_rms: 0, icp_min_inliers: 0, fallback_max_rmse: 0", frame, pose);
   }
 }
 

@@ -1,7 +1,12 @@
 // The ICP of `global`: a free fit and one turning only about a given axis (an object
-// resting on the table), on the conformance test banana.
+// resting on the table), on the conformance test banana; point to plane against point
+// to point on a sparsely sampled model.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
+
+#include <algorithm>
+#include <numeric>
+#include <random>
 
 #include "../src/icp.hpp"
 #include "sortcell/conformance/test_models.hpp"
@@ -32,17 +37,21 @@ TEST_CASE("turning about an axis: the yaw and shift are undone, nothing else tur
   Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
   moved.linear() = Eigen::AngleAxisd(8 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   moved.translation() = Eigen::Vector3d(0.002, -0.001, 0.0015);
-  IcpOptions about_z;
-  about_z.iterations = 30;
-  about_z.axis = Eigen::Vector3d::UnitZ();
-  const auto r = aligner.align(cluster(*model, moved), about_z);
-  const Eigen::Isometry3d residual = r.transform * moved;  // identity when undone
-  CHECK(angle_deg(residual.linear()) < 0.2);
-  CHECK(residual.translation().norm() < 3e-4);
-  CHECK(r.inlier_fraction > 0.99);
-  // The fit's rotation is about z only, to rounding.
-  CHECK((r.transform.linear() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm() <
-        1e-9);
+  for (bool point_to_plane : {false, true}) {
+    CAPTURE(point_to_plane);
+    IcpOptions about_z;
+    about_z.iterations = 30;
+    about_z.axis = Eigen::Vector3d::UnitZ();
+    about_z.point_to_plane = point_to_plane;
+    const auto r = aligner.align(cluster(*model, moved), about_z);
+    const Eigen::Isometry3d residual = r.transform * moved;  // identity when undone
+    CHECK(angle_deg(residual.linear()) < 0.2);
+    CHECK(residual.translation().norm() < 3e-4);
+    CHECK(r.inlier_fraction > 0.99);
+    // The fit's rotation is about z only, to rounding.
+    CHECK((r.transform.linear() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm() <
+          1e-9);
+  }
 }
 
 TEST_CASE("a tilt is kept out of the axis fit and recovered by the free one") {
@@ -60,7 +69,45 @@ TEST_CASE("a tilt is kept out of the axis fit and recovered by the free one") {
   const auto f = aligner.align(seen, free);
   const auto a = aligner.align(seen, about_z);
   CHECK(angle_deg((f.transform * moved).linear()) < 0.5);
-  CHECK((a.transform.linear() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm() <
-        1e-9);
+  CHECK((a.transform.linear() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm() < 1e-9);
   CHECK(a.rms > f.rms);  // the tilt it may not undo shows in its residual
+}
+
+TEST_CASE("point to plane: a sparsely sampled model fits as closely as its surface allows") {
+  // The model keeps an eighth of the points, drawn at random (about 5 mm apart; every
+  // 8th point of the lattice would lie on a few spiral lines); the cluster is the dense
+  // surface's upper half, shifted by 3 mm and turned by 4 deg. Point to point snaps the
+  // cluster onto the model's few samples; point to plane slides along their tangent
+  // planes toward where the surfaces meet (measured: 2.1 mm and 4.6 deg left against
+  // 0.7 mm and 2.0 deg after 8 iterations).
+  const auto dense = conformance::test_banana();
+  auto sparse = std::make_shared<Cloud>();
+  std::vector<std::size_t> order(dense->size());
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), std::mt19937(1));
+  for (std::size_t k = 0; k < order.size() / 8; ++k) sparse->push_back((*dense)[order[k]]);
+  const ModelAligner aligner(sparse);
+  Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
+  moved.linear() = Eigen::AngleAxisd(4 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  moved.translation() = Eigen::Vector3d(0.002, 0.002, 0.001);
+  Cloud seen;
+  for (std::size_t i = 3; i < dense->size(); i += 3)
+    if ((*dense)[i].z > 0.02) {
+      auto p = (*dense)[i];
+      p.getVector3fMap() = (moved * p.getVector3fMap().cast<double>()).cast<float>();
+      seen.push_back(p);
+    }
+  IcpOptions point;
+  point.iterations = 8;
+  IcpOptions plane = point;
+  plane.point_to_plane = true;
+  const auto p = aligner.align(seen, point), q = aligner.align(seen, plane);
+  const double point_error = (p.transform * moved).translation().norm();
+  const double plane_error = (q.transform * moved).translation().norm();
+  MESSAGE("translation error: point to point ", point_error, " m, point to plane ", plane_error,
+          " m");
+  CHECK(plane_error < 1e-3);
+  CHECK(plane_error < 0.5 * point_error);
+  CHECK(angle_deg((q.transform * moved).linear()) < angle_deg((p.transform * moved).linear()));
+  CHECK(q.inlier_fraction > 0.99);
 }
