@@ -1,5 +1,6 @@
-// Point-to-point ICP of a small cluster onto a model cloud whose nearest-point grid and
-// k-d tree are built once per model (PCL's ICP would rebuild a tree per call).
+// ICP (point to plane or point to point) of a small cluster onto a model cloud whose
+// nearest-point grid, k-d tree and normals are built once per model (PCL's ICP would
+// rebuild a tree per call).
 #pragma once
 
 #include <Eigen/Geometry>
