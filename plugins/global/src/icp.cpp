@@ -39,38 +39,33 @@ Eigen::Matrix4d align_about_axis(const Eigen::Matrix3Xd& a, const Eigen::Matrix3
 }
 
 // One Gauss-Newton step of the point-to-plane metric: the small motion (rotation
-// about a's centroid, then translation) that minimises sum (n_i . (a_i' - b_i))^2.
-// The rotation is free, about `axis` only (when nonzero), or none (rotate false).
-// Slightly damped: about a sphere's centre the rotation is unobservable and stays put.
+// about a's centroid, then translation) that minimises sum (normal_i . (a_i' - b_i))^2.
+// K unknowns: 6 (free rotation), 4 (rotation about `axis` only) or 3 (none); the
+// first K - 3 are the rotation. Slightly damped: about a sphere's centre the rotation
+// is unobservable and stays put.
+template <int K>
 Eigen::Matrix4d point_to_plane_step(const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b,
-                                    const Eigen::Matrix3Xd& n, bool rotate,
-                                    const Eigen::Vector3d& axis) {
+                                    const Eigen::Matrix3Xd& normals, const Eigen::Vector3d& axis) {
   const Eigen::Vector3d centre = a.rowwise().mean();
-  const int k = !rotate ? 3 : axis.isZero() ? 6 : 4;
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(k, k);
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(k);
-  Eigen::VectorXd J(k);
+  Eigen::Matrix<double, K, K> H = Eigen::Matrix<double, K, K>::Zero();
+  Eigen::Matrix<double, K, 1> g = Eigen::Matrix<double, K, 1>::Zero(), J;
   for (Eigen::Index i = 0; i < a.cols(); ++i) {
-    const Eigen::Vector3d p = a.col(i) - centre, normal = n.col(i);
-    const Eigen::Vector3d turn = p.cross(normal);
-    if (k == 6)
-      J << turn, normal;
-    else if (k == 4)
-      J << turn.dot(axis), normal;
-    else
-      J << normal;
+    const Eigen::Vector3d normal = normals.col(i), turn = (a.col(i) - centre).cross(normal);
+    if constexpr (K == 6) J << turn, normal;
+    if constexpr (K == 4) J << turn.dot(axis), normal;
+    if constexpr (K == 3) J = normal;
     H.noalias() += J * J.transpose();
     g.noalias() += J * normal.dot(a.col(i) - b.col(i));
   }
-  H.diagonal().array() += 1e-6 * H.trace() / k + 1e-12;
-  const Eigen::VectorXd x = H.ldlt().solve(-g);
+  H.diagonal().array() += 1e-6 * H.trace() / K + 1e-12;
+  const Eigen::Matrix<double, K, 1> x = H.ldlt().solve(-g);
   Eigen::Vector3d omega = Eigen::Vector3d::Zero();
-  if (k == 6) omega = x.head<3>();
-  if (k == 4) omega = x[0] * axis;
+  if constexpr (K == 6) omega = x.template head<3>();
+  if constexpr (K == 4) omega = x[0] * axis;
   Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
   if (omega.norm() > 0)
     step.linear() = Eigen::AngleAxisd(omega.norm(), omega.normalized()).toRotationMatrix();
-  step.translation() = centre - step.linear() * centre + x.tail<3>();
+  step.translation() = centre - step.linear() * centre + x.template tail<3>();
   return step.matrix();
 }
 
@@ -182,8 +177,11 @@ IcpResult ModelAligner::align(const Cloud& source, const IcpOptions& options) co
     if (n < 3) break;
     Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
     if (options.point_to_plane) {
-      step.matrix() = point_to_plane_step(a.leftCols(n), b.leftCols(n), normal.leftCols(n),
-                                          options.rotate, options.axis);
+      // The n correspondences: cluster points, model points, model normals.
+      const Eigen::Matrix3Xd p = a.leftCols(n), q = b.leftCols(n), normals = normal.leftCols(n);
+      step.matrix() = !options.rotate         ? point_to_plane_step<3>(p, q, normals, options.axis)
+                      : options.axis.isZero() ? point_to_plane_step<6>(p, q, normals, options.axis)
+                                              : point_to_plane_step<4>(p, q, normals, options.axis);
     } else if (options.rotate && !options.axis.isZero()) {
       step.matrix() = align_about_axis(a.leftCols(n), b.leftCols(n), options.axis);
     } else if (options.rotate) {
