@@ -93,7 +93,7 @@ struct ModelAligner::Impl {
   // start-up stays short, and models that never appear cost nothing.
   mutable std::once_flag grid_built;
   mutable NearestGrid grid;
-  // Built on the first point-to-plane fit (about 10 ms a fruit model).
+  // Built on the first point-to-plane fit, like the grid (20-80 ms a fruit model).
   mutable std::once_flag normals_built;
   mutable std::vector<Eigen::Vector3f> normals;
 
