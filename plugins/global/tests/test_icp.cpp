@@ -73,7 +73,7 @@ TEST_CASE("a tilt is kept out of the axis fit and recovered by the free one") {
   CHECK(a.rms > f.rms);  // the tilt it may not undo shows in its residual
 }
 
-TEST_CASE("point to plane: a sparsely sampled model fits as closely as its surface allows") {
+TEST_CASE("point to plane: a sparsely sampled model does not hold the fit on its samples") {
   // The model keeps an eighth of the points, drawn at random (about 5 mm apart; every
   // 8th point of the lattice would lie on a few spiral lines); the cluster is the dense
   // surface's upper half, shifted by 3 mm and turned by 4 deg. Point to point snaps the
