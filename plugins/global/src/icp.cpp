@@ -20,10 +20,12 @@ namespace {
 constexpr float kGridCell = 0.002f;
 constexpr float kGridBand = 0.008f;
 
+// Columns of 3D points (the first n correspondences, taken without a copy).
+using Points = Eigen::Ref<const Eigen::Matrix3Xd>;
+
 // The rotation about `axis` (unit) and translation that best map a onto b (least
 // squares): the angle of the correlation of the centred points in the plane normal to it.
-Eigen::Matrix4d align_about_axis(const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b,
-                                 const Eigen::Vector3d& axis) {
+Eigen::Matrix4d align_about_axis(const Points& a, const Points& b, const Eigen::Vector3d& axis) {
   const Eigen::Vector3d ma = a.rowwise().mean(), mb = b.rowwise().mean();
   double sin_sum = 0, cos_sum = 0;
   for (Eigen::Index i = 0; i < a.cols(); ++i) {
@@ -44,8 +46,8 @@ Eigen::Matrix4d align_about_axis(const Eigen::Matrix3Xd& a, const Eigen::Matrix3
 // first K - 3 are the rotation. Slightly damped: about a sphere's centre the rotation
 // is unobservable and stays put.
 template <int K>
-Eigen::Matrix4d point_to_plane_step(const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b,
-                                    const Eigen::Matrix3Xd& normals, const Eigen::Vector3d& axis) {
+Eigen::Matrix4d point_to_plane_step(const Points& a, const Points& b, const Points& normals,
+                                    const Eigen::Vector3d& axis) {
   const Eigen::Vector3d centre = a.rowwise().mean();
   Eigen::Matrix<double, K, K> H = Eigen::Matrix<double, K, K>::Zero();
   Eigen::Matrix<double, K, 1> g = Eigen::Matrix<double, K, 1>::Zero(), J;
@@ -177,8 +179,7 @@ IcpResult ModelAligner::align(const Cloud& source, const IcpOptions& options) co
     if (n < 3) break;
     Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
     if (options.point_to_plane) {
-      // The n correspondences: cluster points, model points, model normals.
-      const Eigen::Matrix3Xd p = a.leftCols(n), q = b.leftCols(n), normals = normal.leftCols(n);
+      const Points p = a.leftCols(n), q = b.leftCols(n), normals = normal.leftCols(n);
       step.matrix() = !options.rotate         ? point_to_plane_step<3>(p, q, normals, options.axis)
                       : options.axis.isZero() ? point_to_plane_step<6>(p, q, normals, options.axis)
                                               : point_to_plane_step<4>(p, q, normals, options.axis);
