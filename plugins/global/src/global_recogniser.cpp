@@ -108,6 +108,8 @@ class GlobalRecogniser final : public Recogniser {
         param_string("icp", "all", "which models get their pose fitted by ICP",
                      {"none", "asymmetric", "all"}),
         param_int("icp_iterations", 8, 1, 200, "ICP iterations"),
+        param_int("icp_screen_iterations", 4, 1, 200,
+                  "ICP iterations of the short fits that rank a cluster's start poses"),
         param_int("icp_points", 200, 10, 100000, "cluster points (evenly spread) the ICP fits"),
         param_string("icp_metric", "plane",
                      "what ICP minimises: distances to the nearest model "
@@ -192,6 +194,7 @@ class GlobalRecogniser final : public Recogniser {
     explain_distance_ = p.get_double("explain_distance");
     icp_mode_ = p.get_string("icp");
     icp_.iterations = static_cast<int>(p.get_int("icp_iterations"));
+    screen_iterations_ = static_cast<int>(p.get_int("icp_screen_iterations"));
     icp_points_ = static_cast<std::size_t>(p.get_int("icp_points"));
     icp_.point_to_plane = p.get_string("icp_metric") == "plane";
     icp_.max_distance = p.get_double("icp_max_distance");
@@ -488,11 +491,13 @@ class GlobalRecogniser final : public Recogniser {
           starts.push_back(p);
         };
         // The model as it rests (its z up, as it was modelled on a table), its long side
-        // along the cluster's: the views sample the yaw only coarsely. (Trying the
-        // model's other near views instead was slower and found less: docs/recognition.md.)
+        // along the cluster's, and across it: the views sample the yaw only coarsely, and
+        // the visible half of a nearly round fruit (lemon, peach) spreads along no
+        // reliable direction. (Trying the model's other near views instead was slower and
+        // found less: docs/recognition.md.)
         const double yaw = principal_yaw(cloud, c.indices, m, table) -
                            (model.extents.y() > model.extents.x() ? kPi / 2 : 0.0);
-        for (double turn : {0.0, kPi})
+        for (double turn : {0.0, kPi / 2, kPi, 1.5 * kPi})
           add(Eigen::AngleAxisd(yaw + turn, Eigen::Vector3d::UnitZ()).toRotationMatrix());
       }
       // Screen the starts with a short ICP on few points, then refine the best fully.
@@ -503,8 +508,8 @@ class GlobalRecogniser final : public Recogniser {
       std::vector<std::pair<double, Eigen::Isometry3d>> ranked;  // screened cost, pose
       for (const auto& start : starts) {
         IcpResult r;
-        const Eigen::Isometry3d screened =
-            refine_pose(cloud, c.indices, v.model, start, s, icp_points_ / 2, 5, r);
+        const Eigen::Isometry3d screened = refine_pose(cloud, c.indices, v.model, start, s,
+                                                       icp_points_ / 2, screen_iterations_, r);
         ranked.emplace_back(
             r.cost + icp_.max_distance * free_space_violation(frame, table, v.model, screened, s),
             screened);
@@ -877,6 +882,7 @@ class GlobalRecogniser final : public Recogniser {
   double max_free_space_violation_ = 0.15;
   double rest_max_tilt_deg_ = 20, rest_rms_tolerance_ = 0.25;
   std::size_t icp_points_ = 200;
+  int screen_iterations_ = 4;
   double max_distance_ = 1.25, min_scale_ = 0.8, max_scale_ = 1.2;
   int max_split_ = 1;
   pp::ClusterOptions colour_split_;  // chromaticity_tolerance 0: no colour split
