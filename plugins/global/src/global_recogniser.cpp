@@ -26,6 +26,11 @@ namespace {
 namespace pp = sortcell::perception;
 using Clock = std::chrono::steady_clock;
 constexpr double kPi = 3.14159265358979323846;
+// Model points the free-space check projects: for a fit's verdict, and for ranking a
+// cluster's starts (fewer: the dev sets' RMSE moved by 0.02 mm at most, and the pose stage
+// got 0.5 ms faster per D scene; docs/recognition.md).
+constexpr std::size_t kFreeSpaceSamples = 500;
+constexpr std::size_t kScreenFreeSpaceSamples = 150;
 
 double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
@@ -511,7 +516,8 @@ class GlobalRecogniser final : public Recogniser {
         const Eigen::Isometry3d screened = refine_pose(cloud, c.indices, v.model, start, s,
                                                        icp_points_ / 2, screen_iterations_, r);
         ranked.emplace_back(
-            r.cost + icp_.max_distance * free_space_violation(frame, table, v.model, screened, s),
+            r.cost + icp_.max_distance * free_space_violation(frame, table, v.model, screened, s,
+                                                              kScreenFreeSpaceSamples),
             screened);
       }
       std::stable_sort(ranked.begin(), ranked.end(),
@@ -773,14 +779,15 @@ class GlobalRecogniser final : public Recogniser {
   // it is contradicted (a fit could otherwise hide a fruit's top in the table).
   // Needs the frame's image grid; 0 without one.
   double free_space_violation(const Frame& frame, const TableFrame& table, int model,
-                              const Eigen::Isometry3d& pose, double s) const {
+                              const Eigen::Isometry3d& pose, double s,
+                              std::size_t samples = kFreeSpaceSamples) const {
     const Cloud& image = *frame.cloud;
     const auto& k = frame.camera.intrinsics;
     const int w = static_cast<int>(image.width), h = static_cast<int>(image.height);
     if (h <= 1 || w != k.width || h != k.height) return 0.0;
     const Cloud& points = *views_.model(model).cloud;
     const Eigen::Isometry3d to_camera = frame.camera.T_robot_camera.inverse() * pose;
-    const std::size_t step = std::max<std::size_t>(1, points.size() / 500);
+    const std::size_t step = std::max<std::size_t>(1, points.size() / samples);
     int seen = 0, violated = 0;
     for (std::size_t i = 0; i < points.size(); i += step) {
       const Eigen::Vector3d m = s * points[i].getVector3fMap().cast<double>();
