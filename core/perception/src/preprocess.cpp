@@ -300,12 +300,16 @@ Clusters organised_clusters(const Cloud& organised, const Indices& indices,
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
   };
-  const float tol2 = static_cast<float>(options.tolerance * options.tolerance);
+  const float fixed2 = static_cast<float>(options.tolerance * options.tolerance);
+  const Eigen::Vector3f viewpoint = options.viewpoint.cast<float>();
+  const auto range_tolerance = static_cast<float>(options.range_tolerance);
   const int r = std::max(1, options.pixel_radius);
   const bool by_colour = options.chromaticity_tolerance > 0;
   for (int i : indices) {
     const int u = i % w, v = i / w;
     const auto& p = organised[i];
+    const float range_gap = range_tolerance * (p.getVector3fMap() - viewpoint).squaredNorm();
+    const float tol2 = std::max(fixed2, range_gap * range_gap);
     // Forward half of the neighbourhood only: each pair is visited once.
     for (int dv = 0; dv <= r; ++dv) {
       if (v + dv >= h) break;

@@ -47,6 +47,28 @@ TEST_CASE("overlapping spheres are one organised cluster") {
   CHECK(organised_clusters(*cloud, objects, options).size() == 1);
 }
 
+TEST_CASE("a far sphere's depth steps part it at a fixed tolerance, not at one grown by range") {
+  // 1.5 m away, its depths rounded to 12 mm steps as a triangulating sensor's are there.
+  const Eigen::Isometry3d far = fixture::looking_down({0.55, 0.0, 1.5});
+  auto frame = fixture::render({{{0.55, 0.0, 0.05}, 0.05, 200, 20, 20}}, far, true, 640, 480, 525);
+  for (auto& p : frame->points) {
+    if (!std::isfinite(p.z)) continue;
+    const float stepped = 0.012f * std::round(p.z / 0.012f);
+    p.x *= stepped / p.z, p.y *= stepped / p.z, p.z = stepped;
+  }
+  auto cloud = to_robot_frame(*frame, far);
+  const Indices objects = above_plane(*cloud, finite_points(*cloud), Plane{}, 0.005, 0.3);
+  REQUIRE(objects.size() > 300);
+  ClusterOptions options;
+  options.min_size = 1;
+  CHECK(organised_clusters(*cloud, objects, options).size() > 1);
+  options.range_tolerance = 0.008;  // 18 mm at 1.5 m
+  options.viewpoint = far.translation();
+  CHECK(organised_clusters(*cloud, objects, options).size() == 1);
+  options.viewpoint = Eigen::Vector3d(0.55, 0.0, 0.5);  // seen as if from 0.4 m: 8 mm again
+  CHECK(organised_clusters(*cloud, objects, options).size() > 1);
+}
+
 TEST_CASE("overlapping spheres of different colours part by chromaticity, shaded or not") {
   // Red beside yellow; the yellow one half as bright (shading keeps its chromaticity).
   std::vector<fixture::Sphere> touching{{{0.50, 0.0, 0.04}, 0.04, 200, 20, 20},

@@ -83,6 +83,10 @@ class GlobalRecogniser final : public Recogniser {
                      "fitted plane farther than this from the cell's table height is ignored (m)"),
         param_double("min_height", 0.006, 0.0, 0.05, "points lower above the table are table (m)"),
         param_double("cluster_tolerance", 0.008, 0.001, 0.1, "largest gap inside a cluster (m)"),
+        param_double("cluster_range_tolerance", 0.005, 0.0, 0.1,
+                     "farther from the camera the gap allowed grows to this times the squared "
+                     "range (m per m^2), where that is larger: a depth sensor's steps grow so "
+                     "(a Kinect v1's: 0.0032); 0 = cluster_tolerance everywhere"),
         param_int("cluster_pixel_radius", 2, 1, 8, "organised clustering neighbourhood (pixels)"),
         param_int("min_cluster_points", 40, 3, 1000000, "smaller clusters are noise"),
         param_int("max_cluster_points", 200000, 10, 10000000, "larger clusters are dropped"),
@@ -185,6 +189,7 @@ class GlobalRecogniser final : public Recogniser {
     max_height_ = p.get_double("max_object_height");
     min_height_ = p.get_double("min_height");
     cluster_.tolerance = p.get_double("cluster_tolerance");
+    cluster_.range_tolerance = p.get_double("cluster_range_tolerance");
     cluster_.pixel_radius = static_cast<int>(p.get_int("cluster_pixel_radius"));
     cluster_.min_size = static_cast<int>(p.get_int("min_cluster_points"));
     cluster_.max_size = static_cast<int>(p.get_int("max_cluster_points"));
@@ -262,6 +267,7 @@ class GlobalRecogniser final : public Recogniser {
 
     const Cloud* cloud = &robot_frame_.cloud;
     const Eigen::Vector3d camera = frame.camera.T_robot_camera.translation();
+    cluster_.viewpoint = colour_split_.viewpoint = camera;
     pp::to_robot_frame_and_crop(
         *frame.cloud, frame.camera.T_robot_camera,
         crop_ ? pp::work_area(cell_, 0.05, max_height_) : pp::WorkArea::all(), robot_frame_);

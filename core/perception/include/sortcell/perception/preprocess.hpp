@@ -108,9 +108,15 @@ Indices remove_outliers(const Cloud& cloud, const Indices& indices, int mean_k, 
 
 struct ClusterOptions {
   double tolerance = 0.008;  // largest gap between neighbouring points of one cluster (m)
-  int pixel_radius = 2;      // organised clusters: neighbourhood on the image grid (pixels)
-  int min_size = 30;         // clusters with fewer points are dropped
-  int max_size = 200000;     // clusters with more points are dropped
+  // Organised clusters: the gap allowed grows to range_tolerance * r^2 at a range of r
+  // metres from `viewpoint` where that is larger, as a triangulating depth sensor's depth
+  // steps grow (a Kinect v1's are 3.2 mm * r^2): farther away, one surface falls apart
+  // into slices a fixed gap cannot join. 0 = the fixed tolerance everywhere.
+  double range_tolerance = 0.0;
+  Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero();  // the camera, in the cloud's frame
+  int pixel_radius = 2;   // organised clusters: neighbourhood on the image grid (pixels)
+  int min_size = 30;      // clusters with fewer points are dropped
+  int max_size = 200000;  // clusters with more points are dropped
   // Neighbours whose chromaticity (r, g, b over their sum, which shading scales away)
   // differs by more than this do not join: touching fruit of different colours part.
   // 0 = colour is ignored.
@@ -122,6 +128,7 @@ double chromaticity_distance(const pcl::PointXYZRGBA& a, const pcl::PointXYZRGBA
 
 // Connected components on the image grid of an organised cloud: two selected pixels
 // within `pixel_radius` of each other join when their 3D distance is below `tolerance`
+// (or the range term's, from the first pixel's range)
 // (and their chromaticities are close, when `chromaticity_tolerance` is set).
 // Linear in the number of points. Clusters are sorted by size, largest first.
 Clusters organised_clusters(const Cloud& organised, const Indices& indices,
