@@ -128,8 +128,8 @@ double chromaticity_distance(const pcl::PointXYZRGBA& a, const pcl::PointXYZRGBA
 
 // Connected components on the image grid of an organised cloud: two selected pixels
 // within `pixel_radius` of each other join when their 3D distance is below `tolerance`
-// (or the range term's, from the first pixel's range)
-// (and their chromaticities are close, when `chromaticity_tolerance` is set).
+// (or below the range term at the first pixel, where that is larger) and their
+// chromaticities are close, when `chromaticity_tolerance` is set.
 // Linear in the number of points. Clusters are sorted by size, largest first.
 Clusters organised_clusters(const Cloud& organised, const Indices& indices,
                             const ClusterOptions& options);
