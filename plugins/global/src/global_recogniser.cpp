@@ -130,6 +130,11 @@ class GlobalRecogniser final : public Recogniser {
         param_double("icp_max_rms", 0.0027, 0.0, 0.1,
                      "refined objects whose inliers lie farther from the model (RMS, m) are "
                      "unknown: a box or can fitted by a fruit model; 0 = no check"),
+        param_double("icp_max_rms_noise", 0.0017, 0.0, 0.1,
+                     "the sensor noise icp_max_rms holds for (RMS of the table's points about "
+                     "its plane, m): a noisier frame's bound grows by its excess in quadrature; "
+                     "0 = a fixed bound (fallback_max_rmse stays fixed: grown, it let "
+                     "distractors through)"),
         param_double("free_space_tolerance", 0.01, 0.001, 0.1,
                      "a fitted model point is contradicted where the sensor saw this far behind "
                      "it (m)"),
@@ -210,6 +215,7 @@ class GlobalRecogniser final : public Recogniser {
     icp_.max_distance = p.get_double("icp_max_distance");
     icp_min_inliers_ = p.get_double("icp_min_inliers");
     icp_max_rms_ = p.get_double("icp_max_rms");
+    icp_max_rms_noise_ = p.get_double("icp_max_rms_noise");
     free_space_tolerance_ = p.get_double("free_space_tolerance");
     free_space_margin_ = p.get_double("free_space_margin");
     rest_max_tilt_deg_ = p.get_double("rest_max_tilt_deg");
@@ -275,6 +281,11 @@ class GlobalRecogniser final : public Recogniser {
 
     const pp::Plane plane = table_plane(robot_frame_.positions, camera);
     const pp::Indices above = pp::above_plane(robot_frame_, plane, min_height_, max_height_);
+    // Sensor noise adds to a fit's residual in quadrature: the views' residual bound grows
+    // by what this frame's noise exceeds the noise it was set at.
+    const double noise = icp_max_rms_noise_ > 0 ? table_noise(robot_frame_.positions, plane) : 0;
+    noise_excess2_ = std::max(0.0, noise * noise - icp_max_rms_noise_ * icp_max_rms_noise_);
+    log().debug("table noise {:.4f} m: residual bound {:.4f} m", noise, grown(icp_max_rms_));
     stage("plane");
 
     const pp::Clusters clusters = pp::cluster(*cloud, above, cluster_);
@@ -341,6 +352,18 @@ class GlobalRecogniser final : public Recogniser {
       }
     }
     return plane;
+  }
+
+  // The RMS distance of the table's points (those within the RANSAC inlier distance) to
+  // the plane: the sensor's noise where the objects stand.
+  double table_noise(const pp::Positions& points, const pp::Plane& plane) const {
+    double sum2 = 0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < points.size(); i += 16) {
+      const double d = plane.signed_distance(points[i].cast<double>());
+      if (std::abs(d) < plane_.distance) sum2 += d * d, ++n;
+    }
+    return n ? std::sqrt(sum2 / static_cast<double>(n)) : 0.0;
   }
 
   Candidate match(const Cloud& cloud, const pp::Indices& indices, const TableFrame& table) const {
@@ -768,9 +791,12 @@ class GlobalRecogniser final : public Recogniser {
            flatness < min_flatness_ratio_ * flattest;
   }
 
+  // A residual bound set at icp_max_rms_noise, for this frame's noise.
+  double grown(double bound) const { return std::sqrt(bound * bound + noise_excess2_); }
+
   bool passes(const Fit& f) const { return passes(f.inliers, f.violated, f.rms); }
   bool passes(double icp_inliers, double free_space_violation, double rms) const {
-    return icp_inliers >= icp_min_inliers_ && !(icp_max_rms_ > 0 && rms > icp_max_rms_) &&
+    return icp_inliers >= icp_min_inliers_ && !(icp_max_rms_ > 0 && rms > grown(icp_max_rms_)) &&
            !(max_free_space_violation_ > 0 && free_space_violation > max_free_space_violation_);
   }
 
@@ -890,7 +916,8 @@ class GlobalRecogniser final : public Recogniser {
   ViewLibrary views_;
   bool crop_ = true;
   double plane_max_offset_ = 0.05, max_height_ = 0.3, min_height_ = 0.006;
-  double icp_min_inliers_ = 0.6, icp_max_rms_ = 0.0027;
+  double icp_min_inliers_ = 0.6, icp_max_rms_ = 0.0027, icp_max_rms_noise_ = 0.0017;
+  double noise_excess2_ = 0;  // this frame's squared noise above icp_max_rms_noise_
   double free_space_tolerance_ = 0.01, free_space_margin_ = 0.005;
   double max_free_space_violation_ = 0.15;
   double rest_max_tilt_deg_ = 20, rest_rms_tolerance_ = 0.25;

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <random>
 
 #include "sortcell/conformance/plugin_contract.hpp"
 #include "sortcell/conformance/recogniser_contract.hpp"
@@ -388,4 +389,32 @@ TEST_CASE("a ball of another colour that the fallback fits is not named: colour"
   auto blue = ellipsoid(0.04, 0.04, 0.036, 30, 40, 200);
   const Frame frame = make_frame(render_frame(blue.get(), pose, true), "blue ball");
   check_refused("max_match_distance: 1.0", "fallback_min_colour: 0", frame, pose);
+}
+
+TEST_CASE("a noisy frame's residual bound grows by the noise its table shows") {
+  using namespace sortcell;
+  using namespace sortcell::conformance;
+  // The red ball, every depth perturbed along its ray (4 mm RMS): its fit leaves more than
+  // the fixed 2.7 mm bound, as would a noisier sensor's, and the table shows as much.
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0.55, 0.05, 0.0);
+  Cloud::Ptr cloud = render_frame(test_apple().get(), pose, true);
+  std::mt19937 rng(3);
+  std::normal_distribution<float> noise(0.0f, 0.004f);
+  for (auto& p : *cloud)
+    if (std::isfinite(p.z)) p.getVector3fMap() *= 1.0f + noise(rng) / p.z;
+  const Frame frame = make_frame(cloud, "noisy ball");
+  auto lib = open_library(GlobalTraits::library());
+  TestEnvironment env;
+  const std::string params = "{models: '" + test_model_library().string() +
+                             "', views: 24, max_free_space_violation: 0, fallback: none";
+  auto fixed = configured<Recogniser>(*lib, env, params + ", icp_max_rms_noise: 0}");
+  auto grown = configured<Recogniser>(*lib, env, params + "}");
+  auto refused = fixed->recognise(frame);
+  REQUIRE(refused.ok());
+  CHECK(named(*refused).empty());
+  auto named_ball = grown->recognise(frame);
+  REQUIRE(named_ball.ok());
+  REQUIRE(named(*named_ball).size() == 1);
+  CHECK(named(*named_ball)[0].name == "apple");
 }
