@@ -283,9 +283,14 @@ class GlobalRecogniser final : public Recogniser {
     const pp::Indices above = pp::above_plane(robot_frame_, plane, min_height_, max_height_);
     // Sensor noise adds to a fit's residual in quadrature: the views' residual bound grows
     // by what this frame's noise exceeds the noise it was set at.
-    const double noise = icp_max_rms_noise_ > 0 ? table_noise(robot_frame_.positions, plane) : 0;
-    noise_excess2_ = std::max(0.0, noise * noise - icp_max_rms_noise_ * icp_max_rms_noise_);
-    log().debug("table noise {:.4f} m: residual bound {:.4f} m", noise, grown(icp_max_rms_));
+    rms_bound_ = icp_max_rms_;
+    if (icp_max_rms_ > 0 && icp_max_rms_noise_ > 0) {
+      const double noise = table_noise(robot_frame_.positions, plane);
+      rms_bound_ =
+          std::sqrt(icp_max_rms_ * icp_max_rms_ +
+                    std::max(0.0, noise * noise - icp_max_rms_noise_ * icp_max_rms_noise_));
+      log().debug("table noise {:.4f} m: residual bound {:.4f} m", noise, rms_bound_);
+    }
     stage("plane");
 
     const pp::Clusters clusters = pp::cluster(*cloud, above, cluster_);
@@ -791,12 +796,9 @@ class GlobalRecogniser final : public Recogniser {
            flatness < min_flatness_ratio_ * flattest;
   }
 
-  // A residual bound set at icp_max_rms_noise, for this frame's noise.
-  double grown(double bound) const { return std::sqrt(bound * bound + noise_excess2_); }
-
   bool passes(const Fit& f) const { return passes(f.inliers, f.violated, f.rms); }
   bool passes(double icp_inliers, double free_space_violation, double rms) const {
-    return icp_inliers >= icp_min_inliers_ && !(icp_max_rms_ > 0 && rms > grown(icp_max_rms_)) &&
+    return icp_inliers >= icp_min_inliers_ && !(icp_max_rms_ > 0 && rms > rms_bound_) &&
            !(max_free_space_violation_ > 0 && free_space_violation > max_free_space_violation_);
   }
 
@@ -917,7 +919,7 @@ class GlobalRecogniser final : public Recogniser {
   bool crop_ = true;
   double plane_max_offset_ = 0.05, max_height_ = 0.3, min_height_ = 0.006;
   double icp_min_inliers_ = 0.6, icp_max_rms_ = 0.0027, icp_max_rms_noise_ = 0.0017;
-  double noise_excess2_ = 0;  // this frame's squared noise above icp_max_rms_noise_
+  double rms_bound_ = 0.0027;  // icp_max_rms_ grown by this frame's noise (set per frame)
   double free_space_tolerance_ = 0.01, free_space_margin_ = 0.005;
   double max_free_space_violation_ = 0.15;
   double rest_max_tilt_deg_ = 20, rest_rms_tolerance_ = 0.25;
