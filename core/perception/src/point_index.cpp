@@ -46,18 +46,42 @@ void PointIndex::build(const Cloud& cloud) {
 
 bool PointIndex::empty() const { return !impl_->tree; }
 
+namespace {
+// nanoflann's result set for the nearest point within a bound (inclusive): the bound
+// prunes the search as a nearer point found would, so a query with nothing near it
+// ends after a few nodes instead of searching the whole tree.
+class NearestWithin {
+ public:
+  explicit NearestWithin(float max_d2)
+      : worst_(std::nextafter(max_d2, std::numeric_limits<float>::infinity())) {}
+  bool addPoint(float d2, std::uint32_t index) {
+    if (d2 < worst_) worst_ = d2, index_ = index, found_ = true;
+    return true;
+  }
+  float worstDist() const { return worst_; }
+  bool full() const { return found_; }
+  bool found() const { return found_; }
+  std::uint32_t index() const { return index_; }
+
+ private:
+  float worst_;
+  std::uint32_t index_ = 0;
+  bool found_ = false;
+};
+}  // namespace
+
 void PointIndex::nearest(std::vector<float>& queries, std::vector<int>& index,
-                         std::vector<float>& d2) const {
+                         std::vector<float>& d2, float max_d2) const {
   const std::size_t n = queries.size() / 3;
   index.assign(n, -1);
   d2.assign(n, std::numeric_limits<float>::max());
   if (!impl_->tree) return;
   for (std::size_t k = 0; k < n; ++k) {
-    std::uint32_t nearest = 0;
-    float distance = 0;
-    if (impl_->tree->knnSearch(&queries[3 * k], 1, &nearest, &distance) == 1) {
-      index[k] = impl_->cloud_index[nearest];
-      d2[k] = distance;
+    NearestWithin nearest(max_d2);
+    impl_->tree->findNeighbors(nearest, &queries[3 * k], nanoflann::SearchParams());
+    if (nearest.found()) {
+      index[k] = impl_->cloud_index[nearest.index()];
+      d2[k] = nearest.worstDist();
     }
   }
 }

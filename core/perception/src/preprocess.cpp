@@ -109,21 +109,27 @@ void to_robot_frame_and_crop(const Cloud& camera_cloud, const Eigen::Isometry3d&
   frame.positions.clear();
   const Eigen::Matrix3f R = T.linear();
   const Eigen::Vector3f t = T.translation();
+  // The loop reads only locals, which its stores cannot alias: through the clouds'
+  // members, the data pointers and size were reloaded for every point (a D scene's frame
+  // in cache took 1.25 ms instead of 0.76; a frame fresh from memory gains little).
+  const pcl::PointXYZRGBA* in = camera_cloud.points.data();
+  pcl::PointXYZRGBA* kept = out.points.data();
+  const std::size_t size = camera_cloud.size();
   // One robot coordinate at a time, each tested before the next is computed: most
   // points outside the area fail the first test. Same arithmetic, in the same
   // order, as T * p. NaN fails every test.
-  auto coordinate = [&](int k, const pcl::PointXYZRGBA& c) {
+  auto coordinate = [&R, &t](int k, const pcl::PointXYZRGBA& c) {
     return R(k, 0) * c.x + R(k, 1) * c.y + R(k, 2) * c.z + t[k];
   };
-  for (std::size_t i = 0; i < camera_cloud.size(); ++i) {
-    const auto& c = camera_cloud[i];
+  for (std::size_t i = 0; i < size; ++i) {
+    const auto& c = in[i];
     const float z = coordinate(2, c);
     if (!(z >= lo.z() && z <= hi.z())) continue;
     const float x = coordinate(0, c);
     if (!(x >= lo.x() && x <= hi.x())) continue;
     const float y = coordinate(1, c);
     if (!(y >= lo.y() && y <= hi.y())) continue;
-    auto& p = out.points[i];
+    auto& p = kept[i];
     p = c;
     p.x = x, p.y = y, p.z = z;
     frame.inside.push_back(static_cast<int>(i));

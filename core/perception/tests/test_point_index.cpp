@@ -40,6 +40,31 @@ TEST_CASE("the point index finds the exact nearest point and names it by its clo
     CHECK(d2[k] == doctest::Approx(best2).epsilon(1e-5));
   }
 
+  // A bound (inclusive) on the squared distance: the same answer where the nearest
+  // point lies within it, none where it does not.
+  std::vector<int> bounded_nn;
+  std::vector<float> bounded_d2;
+  int beyond = 0;
+  for (std::size_t k = 0; k < nn.size(); ++k) {
+    std::vector<float> q(queries.begin() + 3 * k, queries.begin() + 3 * k + 3);
+    index.nearest(q, bounded_nn, bounded_d2, d2[k]);
+    CHECK(bounded_nn[0] == nn[k]);
+    CHECK(bounded_d2[0] == d2[k]);
+    index.nearest(q, bounded_nn, bounded_d2, std::nextafter(d2[k], 0.0f));
+    CHECK(bounded_nn[0] == -1);
+    CHECK(bounded_d2[0] == std::numeric_limits<float>::max());
+    beyond += d2[k] > 1e-4f;
+  }
+  index.nearest(queries, bounded_nn, bounded_d2, 1e-4f);  // within 1 cm
+  int none_within = 0;
+  for (std::size_t k = 0; k < nn.size(); ++k) {
+    CHECK(bounded_nn[k] == (d2[k] <= 1e-4f ? nn[k] : -1));
+    none_within += bounded_nn[k] < 0;
+  }
+  CHECK(none_within == beyond);
+  CHECK(beyond > 0);
+  CHECK(beyond < 200);
+
   perception::PointIndex none(Cloud{});
   CHECK(none.empty());
   none.nearest(queries, nn, d2);

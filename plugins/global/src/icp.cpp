@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <utility>
 
@@ -100,11 +101,12 @@ struct ModelAligner::Impl {
   mutable std::vector<Eigen::Vector3f> normals;
 
   // PointIndex::nearest, the grid first.
-  void nearest(std::vector<float>& queries, std::vector<int>& nn, std::vector<float>& d2) const;
+  void nearest(std::vector<float>& queries, std::vector<int>& nn, std::vector<float>& d2,
+               float max_d2 = std::numeric_limits<float>::infinity()) const;
 };
 
 void ModelAligner::Impl::nearest(std::vector<float>& queries, std::vector<int>& nn,
-                                 std::vector<float>& d2) const {
+                                 std::vector<float>& d2, float max_d2) const {
   std::call_once(grid_built, [this] { grid = NearestGrid(*model, kGridCell, kGridBand); });
   const std::size_t n = queries.size() / 3;
   nn.resize(n), d2.resize(n);
@@ -119,7 +121,7 @@ void ModelAligner::Impl::nearest(std::vector<float>& queries, std::vector<int>& 
   if (at.empty()) return;
   std::vector<int> rest_nn;
   std::vector<float> rest_d2;
-  index.nearest(rest, rest_nn, rest_d2);
+  index.nearest(rest, rest_nn, rest_d2, max_d2);
   for (std::size_t k = 0; k < at.size(); ++k) nn[at[k]] = rest_nn[k], d2[at[k]] = rest_d2[k];
 }
 
@@ -160,7 +162,8 @@ IcpResult ModelAligner::align(const Cloud& source, const IcpOptions& options) co
       const Eigen::Vector3f q = (T * src[i]).cast<float>();
       query[3 * i] = q.x(), query[3 * i + 1] = q.y(), query[3 * i + 2] = q.z();
     }
-    impl_->nearest(query, nn, d2);
+    // Farther correspondences are ignored: the k-d tree need not look beyond them.
+    impl_->nearest(query, nn, d2, std::nextafter(static_cast<float>(max2), INFINITY));
     int n = 0;
     double sum2 = 0, sum = 0;
     for (std::size_t i = 0; i < m; ++i) {

@@ -4,6 +4,7 @@
 // tree searched in batches cost 20 % more of the pose stage than nanoflann.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -25,8 +26,10 @@ class PointIndex {
 
   // For each query point (x, y, z, x, y, z, ...; all finite) the index into the built
   // cloud of the nearest point, and the squared distance to it; -1 and FLT_MAX when
-  // the index is empty.
-  void nearest(std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2) const;
+  // no point lies within squared distance `max_d2` (or the index is empty). A bound
+  // makes the queries that have nothing near them cheap.
+  void nearest(std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2,
+               float max_d2 = std::numeric_limits<float>::infinity()) const;
 
  private:
   struct Impl;
