@@ -28,6 +28,7 @@ struct EvalOptions {
   std::vector<std::string> truth;
   bool verbose = false;
   int limit = 0;
+  double min_visible = 0.0;
 };
 
 bool is_scene(const fs::path& dir) {
@@ -109,7 +110,9 @@ int run(const EvalOptions& opt) {
         if (!result) return user_error(frame.origin + ": " + result.message());
         SemanticMap found;
         found.objects = result->objects;
-        const auto score = perception::score_scene(found, *truth);
+        perception::EvalOptions scoring;
+        scoring.min_visible = opt.min_visible;
+        const auto score = perception::score_scene(found, *truth, scoring);
         acc.add(score, ms, result->stage_ms, cpu_ms);
         if (opt.verbose)
           for (const auto& note : score.notes) std::cerr << dir.string() << ": " << note << '\n';
@@ -135,6 +138,10 @@ void add_eval_command(CLI::App& root) {
       ->check(CLI::ExistingDirectory);
   cmd->add_flag("--verbose", opt->verbose, "List every miss and false recognition on stderr");
   cmd->add_option("--limit", opt->limit, "At most N scenes per dataset (0 = all)");
+  cmd->add_option("--min-visible", opt->min_visible,
+                  "Do not count truth objects seen less than this fraction (truth.xml's "
+                  "\"visible\", written by synth; 0 = count all)")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->callback([opt] { finish(run(*opt)); });
 }
 

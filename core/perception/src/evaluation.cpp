@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <numeric>
 #include <sstream>
 
@@ -10,6 +11,15 @@ namespace sortcell::perception {
 namespace {
 
 bool counts(const SceneObject& o) { return o.category != "container"; }
+
+bool hidden(const SceneObject& o, const EvalOptions& options) {
+  if (options.min_visible <= 0) return false;
+  const auto it = o.extra.find("visible");
+  if (it == o.extra.end()) return false;
+  char* end = nullptr;
+  const double visible = std::strtod(it->second.c_str(), &end);
+  return end != it->second.c_str() && visible < options.min_visible;
+}
 
 bool agrees(const SceneObject& r, const SceneObject& t, const EvalOptions& options) {
   if (r.name != t.name) return false;
@@ -54,7 +64,16 @@ SceneScore score_scene(const SemanticMap& recognised, const SemanticMap& truth,
   }
   for (const auto& r : recognised.objects)
     if (counts(r)) found.push_back(&r);
-  score.truth = static_cast<int>(targets.size());
+  // Hidden objects take part in the matching (finding one is no false recognition), but
+  // only for the recognitions the counted ones leave.
+  std::stable_partition(targets.begin(), targets.end(),
+                        [&](const SceneObject* t) { return !hidden(*t, options); });
+  const std::size_t counted =
+      std::find_if(targets.begin(), targets.end(),
+                   [&](const SceneObject* t) { return hidden(*t, options); }) -
+      targets.begin();
+  score.truth = static_cast<int>(counted);
+  score.hidden = static_cast<int>(targets.size() - counted);
   score.distractors = static_cast<int>(distractors.size());
 
   struct Pair {
@@ -68,12 +87,17 @@ SceneScore score_scene(const SemanticMap& recognised, const SemanticMap& truth,
       if (d <= options.max_distance && agrees(*found[r], *targets[t], options))
         pairs.push_back({d, t, r});
     }
-  std::sort(pairs.begin(), pairs.end(),
-            [](const Pair& a, const Pair& b) { return a.distance < b.distance; });
+  std::sort(pairs.begin(), pairs.end(), [&](const Pair& a, const Pair& b) {
+    return std::pair(a.t >= counted, a.distance) < std::pair(b.t >= counted, b.distance);
+  });
   std::vector<bool> t_used(targets.size(), false), r_used(found.size(), false);
   for (const auto& p : pairs) {
     if (t_used[p.t] || r_used[p.r]) continue;
     t_used[p.t] = r_used[p.r] = true;
+    if (p.t >= counted) {
+      ++score.hidden_found;
+      continue;
+    }
     const SceneObject& t = *targets[p.t];
     const SceneObject& r = *found[p.r];
     ObjectError e;
@@ -86,7 +110,7 @@ SceneScore score_scene(const SemanticMap& recognised, const SemanticMap& truth,
     score.errors.push_back(e);
     ++score.accurate;
   }
-  for (std::size_t t = 0; t < targets.size(); ++t)
+  for (std::size_t t = 0; t < counted; ++t)
     if (!t_used[t]) {
       ++score.missed;
       score.notes.push_back("missed " + describe(*targets[t]));
@@ -140,6 +164,8 @@ DatasetSummary DatasetAccumulator::summary() const {
     s.unknown += score.unknown;
     s.distractors += score.distractors;
     s.distractors_named += score.distractors_named;
+    s.hidden += score.hidden;
+    s.hidden_found += score.hidden_found;
     for (const auto& e : score.errors) {
       sx += e.position_error.x() * e.position_error.x();
       sy += e.position_error.y() * e.position_error.y();
@@ -220,6 +246,11 @@ std::string format_table(const std::vector<DatasetSummary>& datasets) {
   row("distractors named", [](const DatasetSummary& d) {
     return std::to_string(d.distractors_named) + "/" + std::to_string(d.distractors);
   });
+  if (std::any_of(datasets.begin(), datasets.end(),
+                  [](const DatasetSummary& d) { return d.hidden > 0; }))
+    row("hidden found (not counted)", [](const DatasetSummary& d) {
+      return std::to_string(d.hidden_found) + "/" + std::to_string(d.hidden);
+    });
   row("RMSE x (mm)", [&](const DatasetSummary& d) { return fmt("%.2f", 1000 * d.rmse_x); });
   row("RMSE y (mm)", [&](const DatasetSummary& d) { return fmt("%.2f", 1000 * d.rmse_y); });
   row("RMSE z (mm)", [&](const DatasetSummary& d) { return fmt("%.2f", 1000 * d.rmse_z); });

@@ -42,6 +42,42 @@ TEST_CASE("accurate, missed, false and unknown are counted as defined") {
   CHECK_FALSE(s.errors[0].rotation_deg.has_value());  // apples are symmetric
 }
 
+TEST_CASE("fruit seen less than min_visible are hidden: not counted, never false when found") {
+  SemanticMap truth, found;
+  truth.objects = {object("apple", "red", 0.5, 0.0), object("apple", "red", 0.515, 0.0),
+                   object("lemon", "yellow", 0.4, -0.2), object("plum", "purple", 0.6, 0.2)};
+  truth.objects[1].extra["visible"] = "0.040";  // buried under the first apple
+  truth.objects[2].extra["visible"] = "0.050";
+  truth.objects[3].extra["visible"] = "0.950";
+  // One apple between both truth apples (nearer the hidden one), the hidden lemon.
+  found.objects = {object("apple", "red", 0.51, 0.0), object("lemon", "yellow", 0.4, -0.2)};
+  EvalOptions options;
+  const SceneScore all = score_scene(found, truth, options);
+  CHECK(all.truth == 4);
+  CHECK(all.hidden == 0);
+  CHECK(all.accurate == 2);
+  CHECK(all.missed == 2);
+
+  options.min_visible = 0.1;
+  const SceneScore seen = score_scene(found, truth, options);
+  CHECK(seen.truth == 2);
+  CHECK(seen.hidden == 2);
+  CHECK(seen.accurate == 1);  // the apple goes to the counted apple, not the nearer hidden one
+  REQUIRE(seen.errors.size() == 1);
+  CHECK(seen.errors[0].position_error.x() == doctest::Approx(0.01));
+  CHECK(seen.hidden_found == 1);  // the lemon
+  CHECK(seen.missed == 1);        // the plum
+  CHECK(seen.false_positives == 0);
+
+  DatasetAccumulator acc("H");
+  acc.add(seen, 1.0, {});
+  const DatasetSummary summary = acc.summary();
+  CHECK(summary.hidden == 2);
+  CHECK(summary.hidden_found == 1);
+  CHECK(summary.accurate_rate == doctest::Approx(0.5));
+  CHECK(format_table({summary}).find("hidden found (not counted)") != std::string::npos);
+}
+
 TEST_CASE("size class is checked when the truth has one; banana rotation reported") {
   SemanticMap truth, found;
   truth.objects = {object("apple", "red", 0.5, 0.0), object("banana", "yellow", 0.4, -0.2)};

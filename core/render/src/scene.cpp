@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "sortcell/render/procedural.hpp"
@@ -411,6 +412,29 @@ SemanticMap truth_map(const std::vector<WorldObject>& objects,
   return map;
 }
 
+namespace {
+
+int pixels_of(const Rendering& rendering, int label) {
+  return static_cast<int>(std::count(rendering.labels.begin(), rendering.labels.end(), label));
+}
+
+}  // namespace
+
+void mark_visible(SemanticMap& truth, const std::vector<Instance>& instances, const Rendering& seen,
+                  const Camera& camera, const RenderOptions& options) {
+  for (auto& o : truth.objects) {
+    if (o.category == "container") continue;
+    const auto inst = std::find_if(instances.begin(), instances.end(),
+                                   [&](const Instance& i) { return i.label == o.id; });
+    if (inst == instances.end()) continue;
+    const int alone = pixels_of(render({*inst}, camera, options), o.id);
+    const double visible = alone > 0 ? std::min(1.0, double(pixels_of(seen, o.id)) / alone) : 0.0;
+    char text[16];
+    std::snprintf(text, sizeof text, "%.3f", visible);
+    o.extra["visible"] = text;
+  }
+}
+
 Result<SyntheticScene> synthesise(const scene::WorldSpec& spec, const CellGeometry& cell,
                                   std::uint64_t seed, const ModelCatalogue& catalogue,
                                   const PlacementOptions& placement, RenderOptions render_options) {
@@ -428,8 +452,10 @@ Result<SyntheticScene> synthesise(const scene::WorldSpec& spec, const CellGeomet
   for (auto& b : board_instances(spec.boards)) instances->push_back(std::move(b));
   // The sensor noise draws from its own stream, so it does not depend on the placement's.
   render_options.seed = seed ^ 0x9e3779b97f4a7c15ULL;
-  out.cloud = render(*instances, out.camera, render_options).cloud;
+  const Rendering seen = render(*instances, out.camera, render_options);
+  out.cloud = seen.cloud;
   out.truth = truth_map(out.objects, out.destinations, catalogue);
+  mark_visible(out.truth, *instances, seen, out.camera, render_options);
   return out;
 }
 

@@ -258,6 +258,41 @@ TEST_CASE("the hard set mixes apples, piles fruit up and reports distractors as 
   CHECK(lifted >= 1);
 }
 
+TEST_CASE("the truth says how much of each object the camera sees") {
+  const CellGeometry cell = default_cell();
+  auto apple = catalogue().mesh("013_apple", "red");
+  REQUIRE(apple.ok());
+  std::vector<Instance> scene(4);
+  scene[0].mesh =
+      std::make_shared<Mesh>(make_table({-2.0f, -2.0f}, {2.0f, 2.0f}, {0.7f, 0.66f, 0.58f}, 0.05f));
+  scene[1].mesh = scene[2].mesh = *apple;
+  scene[1].pose.translation() = Eigen::Vector3d(0.55, -0.15, 0.0);  // in the open
+  scene[2].pose.translation() = Eigen::Vector3d(0.55, 0.15, 0.0);   // under a board
+  scene[3].mesh =
+      std::make_shared<Mesh>(make_table({0.30f, 0.02f}, {0.80f, 0.40f}, {0.2f, 0.2f, 0.8f}, 0.05f));
+  scene[3].pose.translation() = Eigen::Vector3d(0, 0, 0.15);
+  SemanticMap truth;
+  for (int i = 0; i < 4; ++i) {
+    scene[i].label = i;
+    if (i == 0) continue;
+    SceneObject o;
+    o.id = i;
+    o.category = i == 3 ? "container" : "fruit";  // containers are not marked
+    truth.objects.push_back(o);
+  }
+  const RenderOptions options;
+  mark_visible(truth, scene, render::render(scene, cell.camera, options), cell.camera, options);
+  const auto visible = [&](int k) { return std::stod(truth.objects[k].extra.at("visible")); };
+  CHECK(visible(0) > 0.9);
+  CHECK(visible(0) <= 1.0);
+  CHECK(visible(1) == 0.0);
+  CHECK(truth.objects[2].extra.count("visible") == 0);
+
+  scene.pop_back();  // the board lifted away: the second apple is in the open too
+  mark_visible(truth, scene, render::render(scene, cell.camera, options), cell.camera, options);
+  CHECK(visible(1) > 0.9);
+}
+
 TEST_CASE("objects of the easy sets stand apart on the work area") {
   const CellGeometry cell = default_cell();
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {

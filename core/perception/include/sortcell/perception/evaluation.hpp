@@ -16,7 +16,12 @@
 namespace sortcell::perception {
 
 struct EvalOptions {
-  double max_distance = 0.02;                     // m, centre to centre
+  double max_distance = 0.02;  // m, centre to centre
+  // Truth objects seen less than this (their extra "visible": the fraction of their
+  // pixels the camera sees, which `sortcell synth` writes) are hidden: not counted, so
+  // missing one is no miss, and a recognition that finds one is not false. 0: every
+  // object counts; truth without "visible" always counts.
+  double min_visible = 0.0;
   std::set<std::string> colour_checked{"apple"};  // names whose colour must match
   // Models (ids or names) whose rotation is not reported: rotationally symmetric or
   // nearly so. Rotation errors are given for the others (banana, pear, milk carton...).
@@ -41,6 +46,8 @@ struct SceneScore {
   int false_positives = 0;    // named recognitions that match no truth object accurately
   int unknown = 0;            // recognitions reported as "unknown"
   int distractors_named = 0;  // distractors reported with a fruit name (counted false too)
+  int hidden = 0;             // truth objects seen less than min_visible (not in `truth`)
+  int hidden_found = 0;       // of those, found accurately anyway
   std::vector<ObjectError> errors;
   std::vector<std::string> notes;  // one line per miss or false recognition, for --verbose
 };
@@ -58,6 +65,7 @@ struct DatasetSummary {
   int scenes = 0;
   int truth = 0, accurate = 0, missed = 0, false_positives = 0, unknown = 0;
   int distractors = 0, distractors_named = 0;
+  int hidden = 0, hidden_found = 0;
   double accurate_rate = 0, missed_rate = 0, false_rate = 0;  // of truth objects, 0..1
   double rmse_x = 0, rmse_y = 0, rmse_z = 0, rmse_position = 0, rmse_size = 0;  // m
   std::optional<double> rmse_rotation_deg;  // when any non-symmetric object was found

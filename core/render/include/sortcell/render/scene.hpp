@@ -67,6 +67,13 @@ SemanticMap truth_map(const std::vector<WorldObject>& objects,
                       const std::vector<WorldDestination>& destinations,
                       const ModelCatalogue& catalogue);
 
+// Writes extra["visible"] into each truth object that is not a container: the pixels
+// where the camera sees it in `seen` (the rendering of `instances`) over the pixels it
+// returns when rendered alone, 0..1. A fruit buried in a pile shows 0: the evaluation
+// can tell the fruit no camera could see from the ones a recogniser missed.
+void mark_visible(SemanticMap& truth, const std::vector<Instance>& instances, const Rendering& seen,
+                  const Camera& camera, const RenderOptions& options);
+
 struct SyntheticScene {
   Camera camera;
   Cloud::Ptr cloud;   // camera frame, organised
