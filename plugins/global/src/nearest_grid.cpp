@@ -13,6 +13,9 @@ namespace {
 // Larger grids (a model of metres at millimetre cells) and clouds are left to the k-d tree.
 constexpr std::size_t kMaxCells = std::size_t{1} << 22;
 constexpr std::size_t kMaxPoints = std::numeric_limits<std::uint16_t>::max();
+// Cells are stored in bricks of 4 x 4 x 4, so the cells near a query share cache lines.
+constexpr int kBrick = 4;
+constexpr std::size_t kBrickCells = kBrick * kBrick * kBrick;
 
 }  // namespace
 
@@ -28,11 +31,12 @@ NearestGrid::NearestGrid(const Cloud& cloud, float cell, float band) {
     hi = hi.cwiseMax(p.getVector3fMap().cast<double>());
   }
   const std::size_t points = cloud_index_.size();
-  std::size_t cells = 1;
+  std::size_t cells = kBrickCells;
   for (int d = 0; d < 3; ++d) {
     origin_[d] = static_cast<float>(lo[d] - band);
     size_[d] = static_cast<int>(std::ceil((hi[d] - lo[d] + 2.0 * band) / cell)) + 1;
-    cells *= static_cast<std::size_t>(size_[d]);
+    bricks_[d] = (size_[d] + kBrick - 1) / kBrick;
+    cells *= static_cast<std::size_t>(bricks_[d]);
   }
   if (points == 0 || cells > kMaxCells || points > kMaxPoints) {
     xyz_.clear(), cloud_index_.clear();
@@ -78,9 +82,7 @@ NearestGrid::NearestGrid(const Cloud& cloud, float cell, float band) {
   // of them beats everywhere in a cell is never the nearest there.
   const double diagonal = std::sqrt(3.0) * cell, slack = 1e-3 * cell;
   const int vertex_count[3] = {size_[0] + 1, size_[1] + 1, size_[2] + 1};
-  const auto cell_at = [&](int x, int y, int z) {
-    return (static_cast<std::size_t>(z) * size_[1] + y) * size_[0] + x;
-  };
+  const auto cell_at = [&](int x, int y, int z) { return cell_index(x, y, z); };
   const auto vertex_at = [&](int x, int y, int z) {
     return (static_cast<std::size_t>(z) * vertex_count[1] + y) * vertex_count[0] + x;
   };
@@ -140,14 +142,22 @@ NearestGrid::NearestGrid(const Cloud& cloud, float cell, float band) {
   for (const auto& [k, n] : pairs) candidates_[fill[k]++] = n;
 }
 
+std::size_t NearestGrid::cell_index(int x, int y, int z) const {
+  const std::size_t brick =
+      (static_cast<std::size_t>(z / kBrick) * bricks_[1] + y / kBrick) * bricks_[0] + x / kBrick;
+  return brick * kBrickCells +
+         static_cast<std::size_t>(((z % kBrick) * kBrick + y % kBrick) * kBrick + x % kBrick);
+}
+
 int NearestGrid::nearest(const float* q, float& d2) const {
   if (start_.empty()) return -1;
-  std::size_t k = 0;
-  for (int d = 2; d >= 0; --d) {
+  int at[3];
+  for (int d = 0; d < 3; ++d) {
     const float f = (q[d] - origin_[d]) * inv_cell_;
     if (!(f >= 0) || f >= static_cast<float>(size_[d])) return -1;
-    k = k * static_cast<std::size_t>(size_[d]) + static_cast<std::size_t>(f);
+    at[d] = static_cast<int>(f);
   }
+  const std::size_t k = cell_index(at[0], at[1], at[2]);
   int best = -1;
   for (std::uint32_t c = start_[k]; c < start_[k + 1]; ++c) {
     const float* p = &xyz_[3 * candidates_[c]];

@@ -26,9 +26,12 @@ class NearestGrid {
   std::size_t bytes() const;
 
  private:
+  std::size_t cell_index(int x, int y, int z) const;  // (x, y, z) < size_
+
   float origin_[3] = {0, 0, 0};
   float inv_cell_ = 0;
   int size_[3] = {0, 0, 0};
+  int bricks_[3] = {0, 0, 0};              // bricks of cells along each axis
   std::vector<float> xyz_;                 // the cloud's finite points, packed
   std::vector<int> cloud_index_;           // the k-th packed point is the cloud's cloud_index_[k]
   std::vector<std::uint32_t> start_;       // cell k lists candidates_[start_[k] .. start_[k + 1])
