@@ -66,11 +66,9 @@ SceneScore score_scene(const SemanticMap& recognised, const SemanticMap& truth,
     if (counts(r)) found.push_back(&r);
   // Hidden objects take part in the matching (finding one is no false recognition), but
   // only for the recognitions the counted ones leave.
-  std::stable_partition(targets.begin(), targets.end(),
-                        [&](const SceneObject* t) { return !hidden(*t, options); });
   const std::size_t counted =
-      std::find_if(targets.begin(), targets.end(),
-                   [&](const SceneObject* t) { return hidden(*t, options); }) -
+      std::stable_partition(targets.begin(), targets.end(),
+                            [&](const SceneObject* t) { return !hidden(*t, options); }) -
       targets.begin();
   score.truth = static_cast<int>(counted);
   score.hidden = static_cast<int>(targets.size() - counted);

@@ -59,8 +59,7 @@ class NearestWithin {
     return true;
   }
   float worstDist() const { return worst_; }
-  bool full() const { return found_; }
-  bool found() const { return found_; }
+  bool full() const { return found_; }  // nanoflann's name: whether a point was found
   std::uint32_t index() const { return index_; }
 
  private:
@@ -79,7 +78,7 @@ void PointIndex::nearest(std::vector<float>& queries, std::vector<int>& index,
   for (std::size_t k = 0; k < n; ++k) {
     NearestWithin nearest(max_d2);
     impl_->tree->findNeighbors(nearest, &queries[3 * k], nanoflann::SearchParams());
-    if (nearest.found()) {
+    if (nearest.full()) {
       index[k] = impl_->cloud_index[nearest.index()];
       d2[k] = nearest.worstDist();
     }

@@ -428,7 +428,8 @@ void mark_visible(SemanticMap& truth, const std::vector<Instance>& instances, co
                                    [&](const Instance& i) { return i.label == o.id; });
     if (inst == instances.end()) continue;
     const int alone = pixels_of(render({*inst}, camera, options), o.id);
-    const double visible = alone > 0 ? std::min(1.0, double(pixels_of(seen, o.id)) / alone) : 0.0;
+    const double visible =
+        alone > 0 ? std::min(1.0, static_cast<double>(pixels_of(seen, o.id)) / alone) : 0.0;
     char text[16];
     std::snprintf(text, sizeof text, "%.3f", visible);
     o.extra["visible"] = text;

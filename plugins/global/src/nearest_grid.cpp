@@ -15,7 +15,7 @@ constexpr std::size_t kMaxCells = std::size_t{1} << 22;
 constexpr std::size_t kMaxPoints = std::numeric_limits<std::uint16_t>::max();
 // Cells are stored in bricks of 4 x 4 x 4, so the cells near a query share cache lines.
 constexpr int kBrick = 4;
-constexpr std::size_t kBrickCells = kBrick * kBrick * kBrick;
+constexpr std::size_t kBrickCells = std::size_t{kBrick} * kBrick * kBrick;
 
 }  // namespace
 
@@ -82,7 +82,6 @@ NearestGrid::NearestGrid(const Cloud& cloud, float cell, float band) {
   // of them beats everywhere in a cell is never the nearest there.
   const double diagonal = std::sqrt(3.0) * cell, slack = 1e-3 * cell;
   const int vertex_count[3] = {size_[0] + 1, size_[1] + 1, size_[2] + 1};
-  const auto cell_at = [&](int x, int y, int z) { return cell_index(x, y, z); };
   const auto vertex_at = [&](int x, int y, int z) {
     return (static_cast<std::size_t>(z) * vertex_count[1] + y) * vertex_count[0] + x;
   };
@@ -91,7 +90,7 @@ NearestGrid::NearestGrid(const Cloud& cloud, float cell, float band) {
   std::vector<std::uint16_t> centre_nn(cells), vertex_nn(vertex_d2.size());
   for (std::size_t n = 0; n < points; ++n) {
     ball(n, band, 0.5, size_, [&](int x, int y, int z, double e) {
-      const std::size_t k = cell_at(x, y, z);
+      const std::size_t k = cell_index(x, y, z);
       if (e < centre_d2[k]) centre_d2[k] = e, centre_nn[k] = static_cast<std::uint16_t>(n);
     });
     ball(n, band + 0.5 * diagonal + slack, 0.0, vertex_count, [&](int x, int y, int z, double e) {
@@ -100,7 +99,7 @@ NearestGrid::NearestGrid(const Cloud& cloud, float cell, float band) {
     });
   }
   const auto competitors = [&](int x, int y, int z) {
-    std::array<std::uint16_t, 9> o{centre_nn[cell_at(x, y, z)]};
+    std::array<std::uint16_t, 9> o{centre_nn[cell_index(x, y, z)]};
     for (int v = 0; v < 8; ++v)
       o[v + 1] = vertex_nn[vertex_at(x + (v & 1), y + (v >> 1 & 1), z + (v >> 2))];
     return o;
@@ -118,7 +117,7 @@ NearestGrid::NearestGrid(const Cloud& cloud, float cell, float band) {
   for (std::size_t n = 0; n < points; ++n) {
     const Eigen::Vector3d p = point(n);
     ball(n, band + diagonal + slack, 0.5, size_, [&](int x, int y, int z, double e) {
-      const std::size_t k = cell_at(x, y, z);
+      const std::size_t k = cell_index(x, y, z);
       if (e > reach2[k]) return;
       const Eigen::Vector3d box_lo(corner(0, x) - slack, corner(1, y) - slack,
                                    corner(2, z) - slack);
