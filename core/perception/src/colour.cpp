@@ -90,18 +90,12 @@ ColourEstimate measure_colour(const Cloud& cloud, const Indices& indices,
   const std::size_t words = colour_words().size();
   out.votes.assign(words, 0.f);
   if (indices.empty()) return out;
-  double l = 0, a = 0, b = 0;
   for (int i : indices) {
     const auto& p = cloud[i];
     out.votes[word_index(to_hsv(p.r, p.g, p.b), options)] += 1.f;
-    const Lab lab = to_lab(p.r, p.g, p.b);
-    l += lab.l;
-    a += lab.a;
-    b += lab.b;
   }
   const float n = static_cast<float>(indices.size());
   for (auto& v : out.votes) v /= n;
-  out.mean_lab = {static_cast<float>(l / n), static_cast<float>(a / n), static_cast<float>(b / n)};
   // Chromatic words win over achromatic ones when they hold a fair share: the dark
   // shaded rim and specular highlights of a red apple must not make it black or white.
   std::size_t best = 0;

@@ -42,12 +42,11 @@ const std::vector<std::string>& colour_words();
 std::string colour_word(const Hsv& hsv, const ColourOptions& options = {});
 
 // A colour estimate of a set of points: the word that most points vote for, the
-// share of the points that voted for it, the mean CIELAB colour and the share of
-// votes per word (same order as colour_words()).
+// share of the points that voted for it and the share of votes per word (same order
+// as colour_words()).
 struct ColourEstimate {
-  std::string word;         // empty when there were no points
-  double confidence = 0.0;  // share of the votes of `word`, 0..1
-  Lab mean_lab;
+  std::string word;          // empty when there were no points
+  double confidence = 0.0;   // share of the votes of `word`, 0..1
   std::vector<float> votes;  // per word of colour_words(), sums to 1
 };
 ColourEstimate measure_colour(const Cloud& cloud, const Indices& indices,
