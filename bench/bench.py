@@ -479,6 +479,10 @@ def summarise(rows):
             for k, v in r.get("stages", {}).items():
                 stages.setdefault(k, []).append(v)
         out[key]["stages"] = {k: med(v) for k, v in stages.items()}
+        if all("seen" in r for r in rs):
+            seen = {k: sum(r["seen"][k] for r in rs)
+                    for k in ("truth", "accurate", "missed", "false", "hidden", "hidden_found")}
+            out[key]["seen"] = seen
     return out
 
 
@@ -665,6 +669,23 @@ def write_report(b, rows, args):
       "`milk_color` and the tutorial's `milk` model in its exact pose): both are the same "
       "carton, so one recognition can match only one of them. Sets A-D hold 1, 3, 5, 7 fruit, "
       "H 10-15 touching, piled, tilted, size-varied fruit plus distractors (`sortcell synth`).\n")
+    seen_rows = [(p, S[(p, "H")]) for p in PIPELINES
+                 if (p, "H") in S and S[(p, "H")].get("seen", {}).get("hidden")]
+    if seen_rows:
+        w("### H counting only the fruit the camera sees\n")
+        w("The same H maps scored again without the truth objects seen less than 10 % "
+          "(truth.xml's `visible`, the share of its pixels the camera sees, written by `sortcell "
+          "synth`; `sortcell eval --min-visible 0.1`): missing one is no miss, finding one is "
+          "no false recognition.\n")
+        w("| pipeline | fruit counted | hidden (found) | accurate | missed | false |")
+        w("|---|---|---|---|---|---|")
+        for p, r in seen_rows:
+            v = r["seen"]
+            rates = [fmt_pct(v[k] / v["truth"] if v["truth"] else float("nan"))
+                     for k in ("accurate", "missed", "false")]
+            w(f"| {p} | {v['truth']} | {v['hidden']} ({v['hidden_found']}) | "
+              + " | ".join(rates) + " |")
+        w("")
     w("### OSD tabletop scenes (segmentation)\n")
     w("The real OSD scenes have per-point instance labels and no poses or fruit, so they are "
       "scored as segmentation: each labelled object takes the nearest unassigned reported object "

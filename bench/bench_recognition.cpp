@@ -4,7 +4,8 @@
 //             [--maps DIR] [--segmentation] SCENE_DIR...
 //       runs the cell's recogniser on each scene folder (scene.pcd, camera.yaml,
 //       truth.xml) in one process and appends one JSON line per scene: load, pipeline
-//       and map-writing times, per-stage times and the score against truth.xml.
+//       and map-writing times, per-stage times and the score against truth.xml (also
+//       "seen": counting only the objects seen at least 10 %, truth.xml's `visible`).
 //   score --pipeline NAME --set NAME --out FILE.jsonl [--segmentation] --input LIST.tsv
 //       scores maps made by another pipeline (lines: scene_dir, map.xml, pipeline_ms,
 //       process_ms), so every pipeline is scored by the same code.
@@ -135,14 +136,26 @@ struct Common {
   double max_distance = 0.02;
 };
 
-Result<perception::SceneScore> score(const Common& c, const SemanticMap& found,
-                                     const fs::path& scene_dir) {
+// The truth objects that the "seen" score counts: seen at least this share (truth.xml's
+// `visible`, as `sortcell eval --min-visible 0.1`).
+constexpr double kMinVisible = 0.1;
+
+// {"score": every truth object, "seen": only those seen at least kMinVisible (not for
+// segmentation, whose truth has no `visible`)}.
+Result<json> scores(const Common& c, const SemanticMap& found, const fs::path& scene_dir) {
   auto truth = scene::read_semantic_map(scene_dir / "truth.xml");
   if (!truth) return truth.error();
-  if (c.segmentation) return score_positions(found, *truth, c.max_distance);
+  if (c.segmentation)
+    return json{{"score", score_json(score_positions(found, *truth, c.max_distance))}};
   perception::EvalOptions options;
   options.max_distance = c.max_distance;
-  return perception::score_scene(found, *truth, options);
+  json out = {{"score", score_json(perception::score_scene(found, *truth, options))}};
+  options.min_visible = kMinVisible;
+  const perception::SceneScore seen = perception::score_scene(found, *truth, options);
+  out["seen"] = score_json(seen);
+  out["seen"]["hidden"] = seen.hidden;
+  out["seen"]["hidden_found"] = seen.hidden_found;
+  return out;
 }
 
 int recognise(const Common& c, const std::string& config_path, int stride, const std::string& maps,
@@ -196,7 +209,7 @@ int recognise(const Common& c, const std::string& config_path, int stride, const
     }
     const double map_ms = ms_since(t_map);
 
-    auto s = score(c, found, dir);
+    auto s = scores(c, found, dir);
     if (!s) return fail(s.message());
     json stages = json::object();
     for (const auto& [stage, ms] : result->stage_ms) stages[stage] = ms;
@@ -211,8 +224,8 @@ int recognise(const Common& c, const std::string& config_path, int stride, const
                  {"map_ms", map_ms},
                  {"stages", stages},
                  {"startup_ms", i == 0 ? startup_ms : 0.0},
-                 {"found", found.objects.size()},
-                 {"score", score_json(*s)}};
+                 {"found", found.objects.size()}};
+    line.update(*s);
     out << line.dump() << '\n';
     out.flush();
   }
@@ -238,7 +251,7 @@ int score_list(const Common& c, const std::string& input) {
     std::getline(fields, cpu_ms, '\t');
     auto found = scene::read_semantic_map(map_path);
     if (!found) return fail(found.message());
-    auto s = score(c, *found, dir);
+    auto s = scores(c, *found, dir);
     if (!s) return fail(s.message());
     json line = {{"pipeline", c.pipeline},
                  {"set", c.set},
@@ -246,8 +259,8 @@ int score_list(const Common& c, const std::string& input) {
                  {"pipeline_ms", std::stod(pipeline_ms)},
                  {"process_ms", std::stod(process_ms)},
                  {"cpu_ms", cpu_ms.empty() ? json(nullptr) : json(std::stod(cpu_ms))},
-                 {"found", found->objects.size()},
-                 {"score", score_json(*s)}};
+                 {"found", found->objects.size()}};
+    line.update(*s);
     out << line.dump() << '\n';
   }
   return 0;
