@@ -152,9 +152,10 @@ Result<json> scores(const Common& c, const SemanticMap& found, const fs::path& s
   json out = {{"score", score_json(perception::score_scene(found, *truth, options))}};
   options.min_visible = kMinVisible;
   const perception::SceneScore seen = perception::score_scene(found, *truth, options);
-  out["seen"] = score_json(seen);
-  out["seen"]["hidden"] = seen.hidden;
-  out["seen"]["hidden_found"] = seen.hidden_found;
+  // Counts only: its errors and notes are the full score's, less the hidden objects'.
+  out["seen"] = {{"truth", seen.truth},   {"accurate", seen.accurate},
+                 {"missed", seen.missed}, {"false", seen.false_positives},
+                 {"hidden", seen.hidden}, {"hidden_found", seen.hidden_found}};
   return out;
 }
 
