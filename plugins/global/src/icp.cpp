@@ -3,6 +3,7 @@
 #include <pcl/features/normal_3d.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -20,6 +21,11 @@ namespace {
 // CPU per scene, 8 mm 2 ms at 6.6 MB for the fruit library, 12 mm no more at 8.4 MB).
 constexpr float kGridCell = 0.002f;
 constexpr float kGridBand = 0.008f;
+// A coarser grid answers most of the first, wider-reaching ICP iterations' searches
+// beyond that band, and tells which lie too far for any correspondence (D: 0.4 ms of
+// CPU less per scene; 2.4 MB more for the fruit library; 30 ms more per model's first fit).
+constexpr float kCoarseCell = 0.006f;
+constexpr float kCoarseBand = 0.020f;
 
 // Columns of 3D points (the first n correspondences, taken without a copy).
 using Points = Eigen::Ref<const Eigen::Matrix3Xd>;
@@ -95,7 +101,7 @@ struct ModelAligner::Impl {
   // Built on the model's first fit, not at start-up (about 75 ms a fruit model):
   // start-up stays short, and models that never appear cost nothing.
   mutable std::once_flag grid_built;
-  mutable NearestGrid grid;
+  mutable NearestGrid grid, coarse;
   // Built on the first point-to-plane fit, like the grid (20-80 ms a fruit model).
   mutable std::once_flag normals_built;
   mutable std::vector<Eigen::Vector3f> normals;
@@ -107,14 +113,25 @@ struct ModelAligner::Impl {
 
 void ModelAligner::Impl::nearest(std::vector<float>& queries, std::vector<int>& nn,
                                  std::vector<float>& d2, float max_d2) const {
-  std::call_once(grid_built, [this] { grid = NearestGrid(*model, kGridCell, kGridBand); });
+  std::call_once(grid_built, [this] {
+    grid = NearestGrid(*model, kGridCell, kGridBand);
+    coarse = NearestGrid(*model, kCoarseCell, kCoarseBand);
+  });
   const std::size_t n = queries.size() / 3;
   nn.resize(n), d2.resize(n);
+  const float miss = std::max(grid.miss_distance(), coarse.miss_distance()), miss2 = miss * miss;
   std::vector<float> rest;
   std::vector<std::size_t> at;
   for (std::size_t i = 0; i < n; ++i) {
     nn[i] = grid.nearest(&queries[3 * i], d2[i]);
     if (nn[i] >= 0) continue;
+    nn[i] = coarse.nearest(&queries[3 * i], d2[i]);
+    if (nn[i] >= 0) continue;
+    // Farther than the bound from every point: the tree would find none either.
+    if (max_d2 < miss2) {
+      d2[i] = std::numeric_limits<float>::max();
+      continue;
+    }
     rest.insert(rest.end(), {queries[3 * i], queries[3 * i + 1], queries[3 * i + 2]});
     at.push_back(i);
   }

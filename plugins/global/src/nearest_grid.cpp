@@ -43,6 +43,11 @@ NearestGrid::NearestGrid(const Cloud& cloud, float cell, float band) {
     return;
   }
   inv_cell_ = 1.0f / cell;
+  // A cell gets a list when its centre lies within the band; outside the grid's box, a
+  // query is farther than the band from the points' bounds. (Float binning moves a
+  // query across a cell face by a hair: the slack below.)
+  miss_distance_ =
+      static_cast<float>(std::max(0.0, band - 0.5 * std::sqrt(3.0) * cell - 1e-3 * cell));
   const auto corner = [&](int d, int i) { return origin_[d] + static_cast<double>(i) * cell; };
   const auto point = [&](std::size_t n) {
     return Eigen::Vector3d(xyz_[3 * n], xyz_[3 * n + 1], xyz_[3 * n + 2]);

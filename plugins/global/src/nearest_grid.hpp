@@ -1,7 +1,8 @@
 // Exact nearest model point by table lookup, for the ICP's correspondences: a grid in
 // model coordinates whose cells near the surface list the few model points that can be
 // nearest to some point of the cell (a k-d tree search visits many more). Queries in
-// cells farther from the surface, or outside the grid, are left to the k-d tree.
+// cells farther from the surface, or outside the grid, are left to the caller (a coarser
+// grid, the k-d tree), which miss_distance() tells how far they lie at least.
 #pragma once
 
 #include <cstddef>
@@ -22,6 +23,9 @@ class NearestGrid {
   // The cloud's index of the point nearest to q (x, y, z) and the squared distance to it,
   // exactly as the k-d tree would give them (ties aside); -1 when q lies outside the band.
   int nearest(const float* q, float& d2) const;
+  // Every point of the cloud lies at least this far from a query nearest() leaves (-1):
+  // the band less half a cell's diagonal (0 for an empty grid).
+  float miss_distance() const { return miss_distance_; }
 
   std::size_t bytes() const;
 
@@ -30,6 +34,7 @@ class NearestGrid {
 
   float origin_[3] = {0, 0, 0};
   float inv_cell_ = 0;
+  float miss_distance_ = 0;
   int size_[3] = {0, 0, 0};
   int bricks_[3] = {0, 0, 0};              // bricks of cells along each axis
   std::vector<float> xyz_;                 // the cloud's finite points, packed

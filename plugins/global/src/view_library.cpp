@@ -113,8 +113,7 @@ bool read_cache(const std::filesystem::path& file, std::uint64_t key, std::size_
     if (!get(in, v.model) || v.model < 0 || static_cast<std::size_t>(v.model) >= models ||
         !get(in, m.height) || !get(in, m.major) || !get(in, m.minor) || !get(in, m.axes) ||
         !get(in, m.centroid) || !get_floats(in, m.colour) || !get_floats(in, m.shape) ||
-        !get(in, m.flatness) ||
-        !get(in, v.R_frame_model) || !get(in, v.centre_offset))
+        !get(in, m.flatness) || !get(in, v.R_frame_model) || !get(in, v.centre_offset))
       return false;
     views.push_back(std::move(v));
   }

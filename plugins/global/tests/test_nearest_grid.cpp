@@ -1,5 +1,6 @@
 // The ICP's nearest-point grid against the exact k-d tree search, on the conformance
-// test models: equal distances everywhere the grid answers.
+// test models: equal distances everywhere the grid answers, and no point nearer than the
+// grid's miss distance where it does not.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
@@ -15,8 +16,6 @@ TEST_CASE("the grid's nearest point is the k-d tree's") {
   for (const auto& model :
        {sortcell::conformance::test_apple(), sortcell::conformance::test_banana()}) {
     const sortcell::perception::PointIndex index(*model);
-    const NearestGrid grid(*model, 0.002f, 0.008f);
-    CHECK(grid.bytes() > 0);
     // Points on, near and away from the surface, and outside the grid.
     std::mt19937 rng(7);
     std::uniform_int_distribution<std::size_t> pick(0, model->size() - 1);
@@ -31,18 +30,30 @@ TEST_CASE("the grid's nearest point is the k-d tree's") {
     std::vector<int> nn;
     std::vector<float> d2;
     index.nearest(queries, nn, d2);
-    int answered = 0;
-    for (std::size_t i = 0; i < nn.size(); ++i) {
-      float e = 0;
-      const int k = grid.nearest(&queries[3 * i], e);
-      if (k < 0) continue;
-      ++answered;
-      CHECK(e == d2[i]);  // ties may name another point at the same distance
-      const auto& p = (*model)[static_cast<std::size_t>(k)];
-      const float dx = queries[3 * i] - p.x, dy = queries[3 * i + 1] - p.y,
-                  dz = queries[3 * i + 2] - p.z;
-      CHECK(dx * dx + dy * dy + dz * dz == e);
+    // The ICP's fine and coarse grids.
+    for (const auto& [cell, band] : {std::pair{0.002f, 0.008f}, std::pair{0.006f, 0.020f}}) {
+      CAPTURE(cell);
+      const NearestGrid grid(*model, cell, band);
+      CHECK(grid.bytes() > 0);
+      CHECK(grid.miss_distance() > 0.5f * band);
+      int answered = 0, missed = 0;
+      for (std::size_t i = 0; i < nn.size(); ++i) {
+        float e = 0;
+        const int k = grid.nearest(&queries[3 * i], e);
+        if (k < 0) {
+          ++missed;
+          CHECK(d2[i] >= grid.miss_distance() * grid.miss_distance());
+          continue;
+        }
+        ++answered;
+        CHECK(e == d2[i]);  // ties may name another point at the same distance
+        const auto& p = (*model)[static_cast<std::size_t>(k)];
+        const float dx = queries[3 * i] - p.x, dy = queries[3 * i + 1] - p.y,
+                    dz = queries[3 * i + 2] - p.z;
+        CHECK(dx * dx + dy * dy + dz * dz == e);
+      }
+      CHECK(answered > 8000);  // most queries lie within the band
+      CHECK(missed > 100);
     }
-    CHECK(answered > 8000);  // most queries lie within the band
   }
 }
