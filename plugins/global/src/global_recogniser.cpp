@@ -177,7 +177,8 @@ class GlobalRecogniser final : public Recogniser {
                      "a cluster point within this of a named object's model surface is explained "
                      "by it (m)"),
         param_int("threads", 2, 1, 64,
-                  "threads that fit the clusters' poses and run the fallback, one cluster each"),
+                  "threads that name the clusters, fit their poses and run the fallback, one "
+                  "cluster each"),
         param_int("seed", 42, 0, 1 << 30, "RANSAC seed"),
     };
   }
@@ -300,26 +301,29 @@ class GlobalRecogniser final : public Recogniser {
     table.up = plane.coefficients.head<3>();
     table.offset = plane.coefficients[3];
     table.camera = camera;
-    std::vector<Candidate> found;
-    for (const auto& c : clusters) {
-      if (context().stopping()) break;
-      auto parts = classify(*cloud, c, table);
-      for (auto& part : parts) found.push_back(std::move(part));
-    }
-    stage("classify");
-
-    // Clusters are independent of each other from here on: one thread each.
-    std::vector<SceneObject> described(found.size());
-    for_each_index(found.size(), threads_,
-                   [&](std::size_t i) { described[i] = describe(*cloud, found[i], table, frame); });
+    // Clusters are independent of each other from here on: one thread each names a
+    // cluster's parts and fits their poses (a cluster's points stay in its cache).
+    struct Part {
+      Candidate candidate;
+      SceneObject object;
+    };
+    std::vector<std::vector<Part>> named(clusters.size());
+    for_each_index(clusters.size(), threads_, [&](std::size_t i) {
+      if (context().stopping()) return;
+      for (auto& c : classify(*cloud, clusters[i], table)) {
+        SceneObject o = describe(*cloud, c, table, frame);
+        named[i].push_back({std::move(c), std::move(o)});
+      }
+    });
     std::vector<const Candidate*> unexplained;
-    for (std::size_t i = 0; i < found.size(); ++i) {
-      if (described[i].name == "unknown" && fallback_)
-        unexplained.push_back(&found[i]);
-      else
-        out.objects.push_back(std::move(described[i]));
-    }
-    stage("pose");
+    for (auto& parts : named)
+      for (auto& part : parts) {
+        if (part.object.name == "unknown" && fallback_)
+          unexplained.push_back(&part.candidate);
+        else
+          out.objects.push_back(std::move(part.object));
+      }
+    stage("classify+pose");
 
     if (fallback_) {
       std::vector<std::vector<SceneObject>> local(unexplained.size());
