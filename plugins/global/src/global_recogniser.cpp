@@ -162,7 +162,7 @@ class GlobalRecogniser final : public Recogniser {
         param_double("fallback_icp_distance", 0.008, 0.002, 0.05,
                      "correspondence distance of the fallback's ICP refinement (m): shorter than "
                      "the cshot recogniser's 12 mm, so a fit is not pulled onto a touching fruit"),
-        param_double("fallback_min_colour", 0.5, 0.0, 1.0,
+        param_double("fallback_min_colour", 0.6, 0.0, 1.0,
                      "fallback objects whose points' chromaticity agrees less with the model's "
                      "(the fallback's colour score, 0..1) are refused: a blue box is no apple "
                      "however well it fits; 0 = no check"),
@@ -935,7 +935,7 @@ class GlobalRecogniser final : public Recogniser {
   int threads_ = 2;
   int explain_rounds_ = 1;
   double fallback_max_rmse_ = 0.003;
-  double fallback_min_colour_ = 0.5;
+  double fallback_min_colour_ = 0.6;
   double min_flatness_ratio_ = 0.75;
   double explain_distance_ = 0.01;
 };
