@@ -122,8 +122,8 @@ void ModelAligner::Impl::nearest(std::vector<float>& queries, std::vector<int>& 
   const float miss = std::max(grid.miss_distance(), coarse.miss_distance()), miss2 = miss * miss;
   std::vector<float> rest;
   std::vector<std::size_t> at;
+  grid.nearest(queries.data(), n, nn.data(), d2.data());
   for (std::size_t i = 0; i < n; ++i) {
-    nn[i] = grid.nearest(&queries[3 * i], d2[i]);
     if (nn[i] >= 0) continue;
     nn[i] = coarse.nearest(&queries[3 * i], d2[i]);
     if (nn[i] >= 0) continue;

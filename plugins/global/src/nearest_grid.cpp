@@ -153,7 +153,7 @@ std::size_t NearestGrid::cell_index(int x, int y, int z) const {
          static_cast<std::size_t>(((z % kBrick) * kBrick + y % kBrick) * kBrick + x % kBrick);
 }
 
-int NearestGrid::nearest(const float* q, float& d2) const {
+std::ptrdiff_t NearestGrid::cell_of(const float* q) const {
   if (start_.empty()) return -1;
   int at[3];
   for (int d = 0; d < 3; ++d) {
@@ -161,7 +161,12 @@ int NearestGrid::nearest(const float* q, float& d2) const {
     if (!(f >= 0) || f >= static_cast<float>(size_[d])) return -1;
     at[d] = static_cast<int>(f);
   }
-  const std::size_t k = cell_index(at[0], at[1], at[2]);
+  return static_cast<std::ptrdiff_t>(cell_index(at[0], at[1], at[2]));
+}
+
+int NearestGrid::search(std::ptrdiff_t cell, const float* q, float& d2) const {
+  if (cell < 0) return -1;
+  const auto k = static_cast<std::size_t>(cell);
   int best = -1;
   for (std::uint32_t c = start_[k]; c < start_[k + 1]; ++c) {
     const float* p = &xyz_[3 * candidates_[c]];
@@ -170,6 +175,30 @@ int NearestGrid::nearest(const float* q, float& d2) const {
     if (best < 0 || e < d2) best = candidates_[c], d2 = e;
   }
   return best < 0 ? -1 : cloud_index_[best];
+}
+
+int NearestGrid::nearest(const float* q, float& d2) const { return search(cell_of(q), q, d2); }
+
+void NearestGrid::nearest(const float* queries, std::size_t n, int* nn, float* d2) const {
+  // Two stages ahead of the query answered: kAhead queries ahead its cell's start is
+  // fetched, kAhead / 2 ahead its candidate list.
+  constexpr std::size_t kAhead = 8, kRing = 16;
+  std::array<std::ptrdiff_t, kRing> cells{};
+  const auto fetch_start = [&](std::size_t i) {
+    const std::ptrdiff_t k = cells[i % kRing] = cell_of(&queries[3 * i]);
+    if (k >= 0) __builtin_prefetch(&start_[static_cast<std::size_t>(k)]);
+  };
+  const auto fetch_list = [&](std::size_t i) {
+    const std::ptrdiff_t k = cells[i % kRing];
+    if (k >= 0) __builtin_prefetch(&candidates_[start_[static_cast<std::size_t>(k)]]);
+  };
+  for (std::size_t i = 0; i < std::min(n, kAhead); ++i) fetch_start(i);
+  for (std::size_t i = 0; i < std::min(n, kAhead / 2); ++i) fetch_list(i);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i + kAhead < n) fetch_start(i + kAhead);
+    if (i + kAhead / 2 < n) fetch_list(i + kAhead / 2);
+    nn[i] = search(cells[i % kRing], &queries[3 * i], d2[i]);
+  }
 }
 
 std::size_t NearestGrid::bytes() const {

@@ -23,6 +23,9 @@ class NearestGrid {
   // The cloud's index of the point nearest to q (x, y, z) and the squared distance to it,
   // exactly as the k-d tree would give them (ties aside); -1 when q lies outside the band.
   int nearest(const float* q, float& d2) const;
+  // The same for n queries (x, y, z each) at once, into nn and d2: the cells of the next
+  // queries are fetched while one is answered, so that their cache misses overlap.
+  void nearest(const float* queries, std::size_t n, int* nn, float* d2) const;
   // Every point of the cloud lies at least this far from a query nearest() leaves (-1):
   // the band less half a cell's diagonal (0 for an empty grid).
   float miss_distance() const { return miss_distance_; }
@@ -31,6 +34,8 @@ class NearestGrid {
 
  private:
   std::size_t cell_index(int x, int y, int z) const;  // (x, y, z) < size_
+  std::ptrdiff_t cell_of(const float* q) const;       // -1: outside the grid
+  int search(std::ptrdiff_t cell, const float* q, float& d2) const;
 
   float origin_[3] = {0, 0, 0};
   float inv_cell_ = 0;

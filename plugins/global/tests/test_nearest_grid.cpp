@@ -1,6 +1,6 @@
 // The ICP's nearest-point grid against the exact k-d tree search, on the conformance
 // test models: equal distances everywhere the grid answers, and no point nearer than the
-// grid's miss distance where it does not.
+// grid's miss distance where it does not; the batched lookup the same as one at a time.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
@@ -54,6 +54,17 @@ TEST_CASE("the grid's nearest point is the k-d tree's") {
       }
       CHECK(answered > 8000);  // most queries lie within the band
       CHECK(missed > 100);
+      // The batched lookup answers as one query at a time does.
+      std::vector<int> batch_nn(nn.size());
+      std::vector<float> batch_d2(nn.size());
+      grid.nearest(queries.data(), nn.size(), batch_nn.data(), batch_d2.data());
+      int differ = 0;
+      for (std::size_t i = 0; i < nn.size(); ++i) {
+        float e = 0;
+        const int k = grid.nearest(&queries[3 * i], e);
+        differ += batch_nn[i] != k || (k >= 0 && batch_d2[i] != e);
+      }
+      CHECK(differ == 0);
     }
   }
 }
