@@ -826,6 +826,14 @@ class GlobalRecogniser final : public Recogniser {
     const Cloud& points = *views_.model(model).cloud;
     const Eigen::Isometry3d to_camera = frame.camera.T_robot_camera.inverse() * pose;
     const std::size_t step = std::max<std::size_t>(1, points.size() / samples);
+    // The model points in the image first, then their neighbourhoods, each fetched a few
+    // points ahead of the one tested (the frame is megabytes: its reads miss the cache).
+    struct Pixel {
+      int u, v, r;
+      double depth;
+    };
+    std::vector<Pixel> pixels;
+    pixels.reserve(points.size() / step + 1);
     int seen = 0, violated = 0;
     for (std::size_t i = 0; i < points.size(); i += step) {
       const Eigen::Vector3d m = s * points[i].getVector3fMap().cast<double>();
@@ -839,13 +847,22 @@ class GlobalRecogniser final : public Recogniser {
       const int v = static_cast<int>(std::lround(k.fy * q.y() / q.z() + k.cy));
       const int r = static_cast<int>(std::ceil(k.fx * free_space_margin_ / q.z()));
       if (u - r < 0 || v - r < 0 || u + r >= w || v + r >= h) continue;
+      pixels.push_back({u, v, r, q.z()});
+    }
+    constexpr std::size_t kAhead = 8;
+    for (std::size_t i = 0; i < pixels.size(); ++i) {
+      if (i + kAhead < pixels.size()) {
+        const Pixel& next = pixels[i + kAhead];
+        __builtin_prefetch(&image.at(next.u - next.r, next.v - next.r));
+      }
+      const auto [u, v, r, depth] = pixels[i];
       bool farther = true, any = false;
       for (int dv = -r; dv <= r && farther; ++dv)
         for (int du = -r; du <= r; ++du) {
           const float z = image.at(u + du, v + dv).z;
           if (!std::isfinite(z)) continue;
           any = true;
-          if (z <= q.z() + free_space_tolerance_) {
+          if (z <= depth + free_space_tolerance_) {
             farther = false;
             break;
           }
