@@ -617,8 +617,12 @@ def write_report(b, rows, args):
     w(f"- Date: {datetime.datetime.utcnow().strftime('%Y-%m-%d %H:%M UTC')}; run took "
       f"{(time.time() - b.t_start) / 60:.1f} min.")
     w(f"- Commit: {commit()}.")
-    w(f"- Machine: {machine()}. The machine is shared: other builds ran during the bench, "
-      "so absolute times are pessimistic; pairs measured in the same run share the load.")
+    beside = ("the sessions ran one after the recognition measurements (`--serial`), so these "
+              "had the machine to themselves" if args.serial else
+              "the sessions ran beside the recognition measurements, in a second process, so "
+              "absolute times are pessimistic (`--serial` runs them one after the other)")
+    w(f"- Machine: {machine()}. Nothing else is stopped for the bench, and {beside}; pairs "
+      "measured in the same run share the load.")
     w(f"- Mode: {'--quick (fewer scenes: ' if b.quick else 'full ('}"
       f"{b.n_scenes['A']} scenes per set A-D and H, Open3D on the first {b.n_open3d} and the PCL "
       f"baseline on the first {b.n_pcl} of each set, whole-process times on the first "

@@ -106,7 +106,7 @@ struct ModelAligner::Impl {
   mutable std::once_flag normals_built;
   mutable std::vector<Eigen::Vector3f> normals;
 
-  // PointIndex::nearest, the grid first.
+  // PointIndex::nearest, the grids first.
   void nearest(std::vector<float>& queries, std::vector<int>& nn, std::vector<float>& d2,
                float max_d2 = std::numeric_limits<float>::infinity()) const;
 };

@@ -190,7 +190,7 @@ void NearestGrid::nearest(const float* queries, std::size_t n, int* nn, float* d
   };
   const auto fetch_list = [&](std::size_t i) {
     const std::ptrdiff_t k = cells[i % kRing];
-    if (k >= 0) __builtin_prefetch(&candidates_[start_[static_cast<std::size_t>(k)]]);
+    if (k >= 0) __builtin_prefetch(candidates_.data() + start_[static_cast<std::size_t>(k)]);
   };
   for (std::size_t i = 0; i < std::min(n, kAhead); ++i) fetch_start(i);
   for (std::size_t i = 0; i < std::min(n, kAhead / 2); ++i) fetch_list(i);
