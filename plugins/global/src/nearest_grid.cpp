@@ -169,7 +169,7 @@ int NearestGrid::search(std::ptrdiff_t cell, const float* q, float& d2) const {
   const auto k = static_cast<std::size_t>(cell);
   int best = -1;
   for (std::uint32_t c = start_[k]; c < start_[k + 1]; ++c) {
-    const float* p = &xyz_[3 * candidates_[c]];
+    const float* p = &xyz_[3 * std::size_t{candidates_[c]}];
     const float dx = q[0] - p[0], dy = q[1] - p[1], dz = q[2] - p[2];
     const float e = dx * dx + dy * dy + dz * dz;
     if (best < 0 || e < d2) best = candidates_[c], d2 = e;
