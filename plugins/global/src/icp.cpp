@@ -5,10 +5,13 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <mutex>
+#include <sstream>
 #include <utility>
 
+#include "binary_cache.hpp"
 #include "nearest_grid.hpp"
 #include "sortcell/perception/point_index.hpp"
 
@@ -26,6 +29,7 @@ constexpr float kGridBand = 0.008f;
 // CPU less per scene; 2.4 MB more for the fruit library; 30 ms more per model's first fit).
 constexpr float kCoarseCell = 0.006f;
 constexpr float kCoarseBand = 0.020f;
+constexpr std::uint32_t kGridFormat = 1;  // of the grids' cache files
 
 // Columns of 3D points (the first n correspondences, taken without a copy).
 using Points = Eigen::Ref<const Eigen::Matrix3Xd>;
@@ -97,11 +101,13 @@ std::vector<Eigen::Vector3f> surface_normals(const Cloud::ConstPtr& model) {
 
 struct ModelAligner::Impl {
   Cloud::ConstPtr model;
-  perception::PointIndex index;  // for the queries the grid does not cover
-  // Built on the model's first fit, not at start-up (about 75 ms a fruit model):
-  // start-up stays short, and models that never appear cost nothing.
+  std::filesystem::path cache_dir;  // empty: the grids are not kept
+  perception::PointIndex index;     // for the queries the grid does not cover
+  // Built on the model's first fit, not at start-up (about 105 ms a fruit model), or read
+  // from the cache there: start-up stays short, and models that never appear cost nothing.
   mutable std::once_flag grid_built;
   mutable NearestGrid grid, coarse;
+  void build_grids() const;
   // Built on the first point-to-plane fit, like the grid (20-80 ms a fruit model).
   mutable std::once_flag normals_built;
   mutable std::vector<Eigen::Vector3f> normals;
@@ -113,10 +119,7 @@ struct ModelAligner::Impl {
 
 void ModelAligner::Impl::nearest(std::vector<float>& queries, std::vector<int>& nn,
                                  std::vector<float>& d2, float max_d2) const {
-  std::call_once(grid_built, [this] {
-    grid = NearestGrid(*model, kGridCell, kGridBand);
-    coarse = NearestGrid(*model, kCoarseCell, kCoarseBand);
-  });
+  std::call_once(grid_built, [this] { build_grids(); });
   const std::size_t n = queries.size() / 3;
   nn.resize(n), d2.resize(n);
   const float miss = std::max(grid.miss_distance(), coarse.miss_distance()), miss2 = miss * miss;
@@ -142,8 +145,37 @@ void ModelAligner::Impl::nearest(std::vector<float>& queries, std::vector<int>& 
   for (std::size_t k = 0; k < at.size(); ++k) nn[at[k]] = rest_nn[k], d2[at[k]] = rest_d2[k];
 }
 
-ModelAligner::ModelAligner(Cloud::ConstPtr model) : impl_(std::make_unique<Impl>()) {
+void ModelAligner::Impl::build_grids() const {
+  cache::Hasher key;
+  key.value(kGridFormat);
+  for (float v : {kGridCell, kGridBand, kCoarseCell, kCoarseBand}) key.value(v);
+  key.value(model->size());
+  for (const auto& p : *model) key.value(p.x), key.value(p.y), key.value(p.z);
+  std::ostringstream name;
+  name << "grids-" << std::hex << key.h << ".bin";
+  const std::filesystem::path file =
+      cache_dir.empty() ? std::filesystem::path() : cache_dir / "global" / name.str();
+  if (!file.empty()) {
+    std::ifstream in(file, std::ios::binary);
+    std::uint64_t stored = 0;
+    if (in && cache::get(in, stored) && stored == key.h && grid.load(in, model->size()) &&
+        coarse.load(in, model->size()))
+      return;
+  }
+  grid = NearestGrid(*model, kGridCell, kGridBand);
+  coarse = NearestGrid(*model, kCoarseCell, kCoarseBand);
+  if (!file.empty())
+    cache::write_file(file, [&](std::ostream& out) {
+      cache::put(out, key.h);
+      grid.save(out);
+      coarse.save(out);
+    });
+}
+
+ModelAligner::ModelAligner(Cloud::ConstPtr model, std::filesystem::path cache_dir)
+    : impl_(std::make_unique<Impl>()) {
   impl_->model = std::move(model);
+  impl_->cache_dir = std::move(cache_dir);
   impl_->index.build(*impl_->model);
 }
 ModelAligner::~ModelAligner() = default;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <filesystem>
 #include <memory>
 #include <vector>
 
@@ -35,7 +36,8 @@ struct IcpResult {
 
 class ModelAligner {
  public:
-  explicit ModelAligner(Cloud::ConstPtr model);
+  // The nearest-point grids are kept in `cache_dir`/global (empty: not kept).
+  explicit ModelAligner(Cloud::ConstPtr model, std::filesystem::path cache_dir = {});
   ~ModelAligner();
   ModelAligner(ModelAligner&&) noexcept;
   ModelAligner& operator=(ModelAligner&&) noexcept;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "binary_cache.hpp"
+
 namespace sortcell::global {
 
 namespace {
@@ -204,6 +206,48 @@ void NearestGrid::nearest(const float* queries, std::size_t n, int* nn, float* d
 std::size_t NearestGrid::bytes() const {
   return xyz_.size() * sizeof(float) + cloud_index_.size() * sizeof(int) +
          start_.size() * sizeof(std::uint32_t) + candidates_.size() * sizeof(std::uint16_t);
+}
+
+void NearestGrid::save(std::ostream& out) const {
+  using cache::put;
+  for (int d = 0; d < 3; ++d) put(out, origin_[d]), put(out, size_[d]), put(out, bricks_[d]);
+  put(out, inv_cell_), put(out, miss_distance_);
+  cache::put_vector(out, xyz_);
+  cache::put_vector(out, cloud_index_);
+  cache::put_vector(out, start_);
+  cache::put_vector(out, candidates_);
+}
+
+bool NearestGrid::load(std::istream& in, std::size_t cloud_size) {
+  using cache::get;
+  using cache::get_vector;
+  NearestGrid g;
+  std::size_t cells = kBrickCells;
+  for (int d = 0; d < 3; ++d) {
+    if (!get(in, g.origin_[d]) || !get(in, g.size_[d]) || !get(in, g.bricks_[d]) ||
+        g.size_[d] < 0 || g.bricks_[d] != (g.size_[d] + kBrick - 1) / kBrick)
+      return false;
+    cells *= static_cast<std::size_t>(g.bricks_[d]);
+  }
+  if (!get(in, g.inv_cell_) || !get(in, g.miss_distance_) || !(g.inv_cell_ >= 0) ||
+      !(g.miss_distance_ >= 0) || cells > kMaxCells || !get_vector(in, g.xyz_, 3 * kMaxPoints) ||
+      !get_vector(in, g.cloud_index_, kMaxPoints) || !get_vector(in, g.start_, kMaxCells + 1) ||
+      !get_vector(in, g.candidates_, std::size_t{1} << 30) ||
+      g.xyz_.size() != 3 * g.cloud_index_.size())
+    return false;
+  for (int i : g.cloud_index_)
+    if (i < 0 || static_cast<std::size_t>(i) >= cloud_size) return false;
+  for (std::uint16_t c : g.candidates_)
+    if (c >= g.cloud_index_.size()) return false;
+  if (g.start_.empty()) {  // an empty grid (a cloud too large for one)
+    if (!g.candidates_.empty()) return false;
+  } else if (g.start_.size() != cells + 1 || g.start_.front() != 0 ||
+             g.start_.back() != g.candidates_.size() ||
+             !std::is_sorted(g.start_.begin(), g.start_.end())) {
+    return false;
+  }
+  *this = std::move(g);
+  return true;
 }
 
 }  // namespace sortcell::global

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <iosfwd>
 #include <vector>
 
 #include "sortcell/types.hpp"
@@ -31,6 +32,11 @@ class NearestGrid {
   float miss_distance() const { return miss_distance_; }
 
   std::size_t bytes() const;
+
+  // The grid as binary (for a cache file), and back: false, the grid unchanged, when the
+  // stream does not hold a whole grid for a cloud of `cloud_size` points.
+  void save(std::ostream& out) const;
+  bool load(std::istream& in, std::size_t cloud_size);
 
  private:
   std::size_t cell_index(int x, int y, int z) const;  // (x, y, z) < size_

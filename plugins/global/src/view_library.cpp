@@ -1,31 +1,23 @@
 #include "view_library.hpp"
 
-#include <unistd.h>
-
 #include <flann/flann.hpp>
 #include <fstream>
 #include <sstream>
 
+#include "binary_cache.hpp"
 #include "sortcell/perception/views.hpp"
 
 namespace sortcell::global {
 namespace {
 
 constexpr std::uint32_t kCacheVersion = 3;
+constexpr std::size_t kMaxBins = 100000;  // longest histogram a cache file may hold
 
-// FNV-1a over everything the views depend on: model ids, their clouds, the options.
-struct Hasher {
-  std::uint64_t h = 1469598103934665603ull;
-  void bytes(const void* data, std::size_t n) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
-  }
-  template <class T>
-  void value(const T& v) {
-    bytes(&v, sizeof v);
-  }
-  void text(const std::string& s) { bytes(s.data(), s.size()); }
-};
+using cache::get;
+using cache::get_vector;
+using cache::Hasher;
+using cache::put;
+using cache::put_vector;
 
 std::uint64_t cache_key(const scene::ModelLibrary& library, const ViewOptions& v,
                         const MeasureOptions& m) {
@@ -48,36 +40,10 @@ std::uint64_t cache_key(const scene::ModelLibrary& library, const ViewOptions& v
   return h.h;
 }
 
-template <class T>
-void put(std::ostream& out, const T& v) {
-  out.write(reinterpret_cast<const char*>(&v), sizeof v);
-}
-template <class T>
-bool get(std::istream& in, T& v) {
-  return static_cast<bool>(in.read(reinterpret_cast<char*>(&v), sizeof v));
-}
-void put_floats(std::ostream& out, const std::vector<float>& v) {
-  put(out, static_cast<std::uint32_t>(v.size()));
-  out.write(reinterpret_cast<const char*>(v.data()),
-            static_cast<std::streamsize>(v.size() * sizeof(float)));
-}
-bool get_floats(std::istream& in, std::vector<float>& v) {
-  std::uint32_t n = 0;
-  if (!get(in, n) || n > 100000) return false;
-  v.resize(n);
-  return static_cast<bool>(
-      in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(float))));
-}
-
 // Views at scale 1 only: the other scales are the same measurement embedded scaled.
 void write_cache(const std::filesystem::path& file, std::uint64_t key,
                  const std::vector<View>& views) {
-  std::error_code ec;
-  std::filesystem::create_directories(file.parent_path(), ec);
-  const auto tmp = file.string() + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) return;
+  cache::write_file(file, [&](std::ostream& out) {
     put(out, kCacheVersion);
     put(out, key);
     put(out, static_cast<std::uint32_t>(views.size()));
@@ -86,15 +52,12 @@ void write_cache(const std::filesystem::path& file, std::uint64_t key,
       const auto& m = v.measurement;
       put(out, m.height), put(out, m.major), put(out, m.minor);
       put(out, m.axes), put(out, m.centroid);
-      put_floats(out, m.colour);
-      put_floats(out, m.shape);
+      put_vector(out, m.colour);
+      put_vector(out, m.shape);
       put(out, m.flatness);
       put(out, v.R_frame_model), put(out, v.centre_offset);
     }
-    if (!out) return;
-  }
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) std::filesystem::remove(tmp, ec);
+  });
 }
 
 bool read_cache(const std::filesystem::path& file, std::uint64_t key, std::size_t models,
@@ -112,8 +75,9 @@ bool read_cache(const std::filesystem::path& file, std::uint64_t key, std::size_
     auto& m = v.measurement;
     if (!get(in, v.model) || v.model < 0 || static_cast<std::size_t>(v.model) >= models ||
         !get(in, m.height) || !get(in, m.major) || !get(in, m.minor) || !get(in, m.axes) ||
-        !get(in, m.centroid) || !get_floats(in, m.colour) || !get_floats(in, m.shape) ||
-        !get(in, m.flatness) || !get(in, v.R_frame_model) || !get(in, v.centre_offset))
+        !get(in, m.centroid) || !get_vector(in, m.colour, kMaxBins) ||
+        !get_vector(in, m.shape, kMaxBins) || !get(in, m.flatness) || !get(in, v.R_frame_model) ||
+        !get(in, v.centre_offset))
       return false;
     views.push_back(std::move(v));
   }
@@ -160,7 +124,7 @@ Result<ViewLibrary> ViewLibrary::build(scene::ModelLibrary library, const ViewOp
         if (std::isfinite(p.z)) bottom = std::min(bottom, static_cast<double>(p.z));
     }
     lib.bottoms_.push_back(bottom);
-    lib.aligners_.emplace_back(model.cloud);
+    lib.aligners_.emplace_back(model.cloud, cache_dir);
   }
 
   const std::uint64_t key = cache_key(library, options, measure_options);

@@ -5,6 +5,8 @@
 #include <doctest/doctest.h>
 
 #include <random>
+#include <sstream>
+#include <string>
 
 #include "../src/nearest_grid.hpp"
 #include "sortcell/conformance/test_models.hpp"
@@ -67,4 +69,42 @@ TEST_CASE("the grid's nearest point is the k-d tree's") {
       CHECK(differ == 0);
     }
   }
+}
+
+TEST_CASE("a grid read back from its cache bytes answers as the grid written") {
+  const auto model = sortcell::conformance::test_banana();
+  const NearestGrid grid(*model, 0.002f, 0.008f);
+  std::stringstream bytes;
+  grid.save(bytes);
+  const std::string saved = bytes.str();
+
+  NearestGrid read;
+  std::istringstream in(saved);
+  REQUIRE(read.load(in, model->size()));
+  CHECK(read.bytes() == grid.bytes());
+  CHECK(read.miss_distance() == grid.miss_distance());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> near(-0.01f, 0.01f);
+  int differ = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const auto& p = (*model)[static_cast<std::size_t>(i) % model->size()];
+    const float q[3] = {p.x + near(rng), p.y + near(rng), p.z + near(rng)};
+    float a = 0, b = 0;
+    const int ka = grid.nearest(q, a), kb = read.nearest(q, b);
+    differ += ka != kb || (ka >= 0 && a != b);
+  }
+  CHECK(differ == 0);
+
+  // Bytes that are not a whole grid for this cloud leave the grid as it was.
+  NearestGrid refused = read;
+  std::istringstream cut(saved.substr(0, saved.size() / 2));
+  CHECK_FALSE(refused.load(cut, model->size()));
+  std::istringstream smaller_cloud(saved);
+  CHECK_FALSE(refused.load(smaller_cloud, 10));  // its points index past 10
+  std::string flipped = saved;
+  flipped[flipped.size() - 1] = static_cast<char>(0xff);  // a candidate past the points
+  flipped[flipped.size() - 2] = static_cast<char>(0xff);
+  std::istringstream bad(flipped);
+  CHECK_FALSE(refused.load(bad, model->size()));
+  CHECK(refused.bytes() == grid.bytes());
 }
