@@ -104,7 +104,8 @@ struct ModelAligner::Impl {
   std::filesystem::path cache_dir;  // empty: the grids are not kept
   perception::PointIndex index;     // for the queries the grid does not cover
   // Built on the model's first fit, not at start-up (about 105 ms a fruit model), or read
-  // from the cache there: start-up stays short, and models that never appear cost nothing.
+  // from `cache_dir` when an earlier run kept them: start-up stays short, and models that
+  // never appear cost nothing.
   mutable std::once_flag grid_built;
   mutable NearestGrid grid, coarse;
   void build_grids() const;

@@ -1,12 +1,14 @@
 // The ICP of `global`: a free fit and one turning only about a given axis (an object
 // resting on the table), on the conformance test banana; point to plane against point
-// to point on a sparsely sampled model.
+// to point on a sparsely sampled model; the grids kept in and read from the cache folder.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <numeric>
 #include <random>
+#include <string>
 
 #include "../src/icp.hpp"
 #include "sortcell/conformance/test_models.hpp"
@@ -110,4 +112,37 @@ TEST_CASE("point to plane: a sparsely sampled model does not hold the fit on its
   CHECK(plane_error < 0.5 * point_error);
   CHECK(angle_deg((q.transform * moved).linear()) < angle_deg((p.transform * moved).linear()));
   CHECK(q.inlier_fraction > 0.99);
+}
+
+TEST_CASE("the nearest-point grids are kept in the cache folder and read back") {
+  const auto model = conformance::test_banana();
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("sortcell-grids-" + std::to_string(std::random_device{}()));
+  std::filesystem::remove_all(dir);
+  Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
+  moved.translation() = Eigen::Vector3d(0.003, 0.002, -0.001);
+  IcpOptions options;
+  options.point_to_plane = true;
+  const Cloud seen = cluster(*model, moved);
+  const auto fit = [&] { return ModelAligner(model, dir).align(seen, options).transform; };
+  const auto grid_files = [&] {
+    std::vector<std::filesystem::path> files;
+    for (const auto& e : std::filesystem::directory_iterator(dir / "global"))
+      files.push_back(e.path());
+    return files;
+  };
+
+  const Eigen::Isometry3d built = fit();
+  const auto files = grid_files();
+  REQUIRE(files.size() == 1);
+  CHECK(files[0].filename().string().rfind("grids-", 0) == 0);
+  const auto size = std::filesystem::file_size(files[0]);
+  CHECK(fit().isApprox(built, 0));  // read from the file: the same fit, exactly
+
+  // A file cut short is not read: the grids are built and the file written whole again.
+  std::filesystem::resize_file(files[0], size / 2);
+  CHECK(fit().isApprox(built, 0));
+  CHECK(grid_files().size() == 1);
+  CHECK(std::filesystem::file_size(files[0]) == size);
+  std::filesystem::remove_all(dir);
 }
