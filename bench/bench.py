@@ -70,6 +70,10 @@ class Bench:
         self.fig_dir = os.path.join(os.path.dirname(self.out_md), "benchmarks")
         os.makedirs(self.fig_dir, exist_ok=True)
         self.t_start = time.time()
+        # The cells' default cache folder (views, descriptors, grids): warm or not at the start.
+        self.cache_dir = os.path.join(
+            os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "sortcell")
+        self.cache_files = sum(len(files) for _, _, files in os.walk(self.cache_dir))
         n = 2 if self.quick else 20
         self.n_scenes = {"A": n, "B": n, "C": n, "D": n, "H": n}
         self.n_open3d = 1 if self.quick else 4     # scenes per set for Open3D (slow)
@@ -623,6 +627,9 @@ def write_report(b, rows, args):
               "absolute times are pessimistic (`--serial` runs them one after the other)")
     w(f"- Machine: {machine()}. Nothing else is stopped for the bench, and {beside}; pairs "
       "measured in the same run share the load.")
+    w(f"- Cache: `{b.cache_dir}` held {b.cache_files} files at the start (model views, "
+      "descriptors and nearest-point grids are read from it; where it starts empty, the first "
+      "scenes that meet each model also build them, which raises the mean and p90 times).")
     w(f"- Mode: {'--quick (fewer scenes: ' if b.quick else 'full ('}"
       f"{b.n_scenes['A']} scenes per set A-D and H, Open3D on the first {b.n_open3d} and the PCL "
       f"baseline on the first {b.n_pcl} of each set, whole-process times on the first "
