@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <mutex>
 #include <sstream>
+#include <string>
 #include <utility>
 
 #include "binary_cache.hpp"
@@ -29,7 +31,7 @@ constexpr float kGridBand = 0.008f;
 // CPU less per scene; 2.4 MB more for the fruit library; 30 ms more per model's first fit).
 constexpr float kCoarseCell = 0.006f;
 constexpr float kCoarseBand = 0.020f;
-constexpr std::uint32_t kGridFormat = 1;  // of the grids' cache files
+constexpr std::uint32_t kGridFormat = 2;  // of the grids' cache files
 
 // Columns of 3D points (the first n correspondences, taken without a copy).
 using Points = Eigen::Ref<const Eigen::Matrix3Xd>;
@@ -156,21 +158,34 @@ void ModelAligner::Impl::build_grids() const {
   name << "grids-" << std::hex << key.h << ".bin";
   const std::filesystem::path file =
       cache_dir.empty() ? std::filesystem::path() : cache_dir / "global" / name.str();
+  // The file: the key, a checksum of the rest, the two grids.
+  const auto checksum = [](const std::string& bytes) {
+    cache::Hasher sum;
+    sum.bytes(bytes.data(), bytes.size());
+    return sum.h;
+  };
   if (!file.empty()) {
     std::ifstream in(file, std::ios::binary);
-    std::uint64_t stored = 0;
-    if (in && cache::get(in, stored) && stored == key.h && grid.load(in, model->size()) &&
-        coarse.load(in, model->size()))
-      return;
+    std::uint64_t stored = 0, sum = 0;
+    if (in && cache::get(in, stored) && stored == key.h && cache::get(in, sum)) {
+      std::istringstream grids(std::string(std::istreambuf_iterator<char>(in), {}));
+      if (sum == checksum(grids.str()) && grid.load(grids, model->size()) &&
+          coarse.load(grids, model->size()))
+        return;
+    }
   }
   grid = NearestGrid(*model, kGridCell, kGridBand);
   coarse = NearestGrid(*model, kCoarseCell, kCoarseBand);
-  if (!file.empty())
-    cache::write_file(file, [&](std::ostream& out) {
-      cache::put(out, key.h);
-      grid.save(out);
-      coarse.save(out);
-    });
+  if (file.empty()) return;
+  std::ostringstream grids;
+  grid.save(grids);
+  coarse.save(grids);
+  const std::string bytes = grids.str();
+  cache::write_file(file, [&](std::ostream& out) {
+    cache::put(out, key.h);
+    cache::put(out, checksum(bytes));
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  });
 }
 
 ModelAligner::ModelAligner(Cloud::ConstPtr model, std::filesystem::path cache_dir)

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
+#include <climits>
 #include <cmath>
 #include <limits>
 
@@ -222,30 +223,35 @@ bool NearestGrid::load(std::istream& in, std::size_t cloud_size) {
   using cache::get;
   using cache::get_vector;
   NearestGrid g;
+  for (int d = 0; d < 3; ++d)
+    if (!get(in, g.origin_[d]) || !get(in, g.size_[d]) || !get(in, g.bricks_[d])) return false;
+  if (!get(in, g.inv_cell_) || !get(in, g.miss_distance_) ||
+      !get_vector(in, g.xyz_, 3 * kMaxPoints) || !get_vector(in, g.cloud_index_, kMaxPoints) ||
+      !get_vector(in, g.start_, kMaxCells + 1) ||
+      !get_vector(in, g.candidates_, std::size_t{1} << 30))
+    return false;
+  if (g.start_.empty()) {  // a grid that answers nothing (a cloud too large for one)
+    if (!g.xyz_.empty() || !g.cloud_index_.empty() || !g.candidates_.empty()) return false;
+    *this = NearestGrid();
+    return true;
+  }
   std::size_t cells = kBrickCells;
   for (int d = 0; d < 3; ++d) {
-    if (!get(in, g.origin_[d]) || !get(in, g.size_[d]) || !get(in, g.bricks_[d]) ||
-        g.size_[d] < 0 || g.bricks_[d] != (g.size_[d] + kBrick - 1) / kBrick)
+    if (g.size_[d] < 1 || g.size_[d] > INT_MAX - kBrick ||
+        g.bricks_[d] != (g.size_[d] + kBrick - 1) / kBrick ||
+        static_cast<std::size_t>(g.bricks_[d]) > kMaxCells / cells)  // no overflow below
       return false;
     cells *= static_cast<std::size_t>(g.bricks_[d]);
   }
-  if (!get(in, g.inv_cell_) || !get(in, g.miss_distance_) || !(g.inv_cell_ >= 0) ||
-      !(g.miss_distance_ >= 0) || cells > kMaxCells || !get_vector(in, g.xyz_, 3 * kMaxPoints) ||
-      !get_vector(in, g.cloud_index_, kMaxPoints) || !get_vector(in, g.start_, kMaxCells + 1) ||
-      !get_vector(in, g.candidates_, std::size_t{1} << 30) ||
-      g.xyz_.size() != 3 * g.cloud_index_.size())
+  if (!(g.inv_cell_ > 0) || !(g.miss_distance_ >= 0) ||
+      g.xyz_.size() != 3 * g.cloud_index_.size() || g.start_.size() != cells + 1 ||
+      g.start_.front() != 0 || g.start_.back() != g.candidates_.size() ||
+      !std::is_sorted(g.start_.begin(), g.start_.end()))
     return false;
   for (int i : g.cloud_index_)
     if (i < 0 || static_cast<std::size_t>(i) >= cloud_size) return false;
   for (std::uint16_t c : g.candidates_)
     if (c >= g.cloud_index_.size()) return false;
-  if (g.start_.empty()) {  // an empty grid (a cloud too large for one)
-    if (!g.candidates_.empty()) return false;
-  } else if (g.start_.size() != cells + 1 || g.start_.front() != 0 ||
-             g.start_.back() != g.candidates_.size() ||
-             !std::is_sorted(g.start_.begin(), g.start_.end())) {
-    return false;
-  }
   *this = std::move(g);
   return true;
 }

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <numeric>
 #include <random>
 #include <string>
@@ -139,10 +141,24 @@ TEST_CASE("the nearest-point grids are kept in the cache folder and read back") 
   const auto size = std::filesystem::file_size(files[0]);
   CHECK(fit().isApprox(built, 0));  // read from the file: the same fit, exactly
 
-  // A file cut short is not read: the grids are built and the file written whole again.
+  // A file cut short, or with a byte changed, is not read: the grids are built and the
+  // file written whole again.
+  const auto contents = [&] {
+    std::ifstream in(files[0], std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string whole = contents();
   std::filesystem::resize_file(files[0], size / 2);
   CHECK(fit().isApprox(built, 0));
   CHECK(grid_files().size() == 1);
-  CHECK(std::filesystem::file_size(files[0]) == size);
+  CHECK(contents() == whole);
+  {
+    std::fstream f(files[0], std::ios::binary | std::ios::in | std::ios::out);
+    f.seekp(static_cast<std::streamoff>(size / 3));
+    f.put(static_cast<char>(whole[size / 3] ^ 0x10));
+  }
+  CHECK(contents() != whole);
+  CHECK(fit().isApprox(built, 0));
+  CHECK(contents() == whole);
   std::filesystem::remove_all(dir);
 }

@@ -4,6 +4,8 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
+#include <cstdint>
+#include <cstring>
 #include <random>
 #include <sstream>
 #include <string>
@@ -106,5 +108,22 @@ TEST_CASE("a grid read back from its cache bytes answers as the grid written") {
   flipped[flipped.size() - 2] = static_cast<char>(0xff);
   std::istringstream bad(flipped);
   CHECK_FALSE(refused.load(bad, model->size()));
+  std::string huge = saved;  // the first axis: 2^30 cells in 2^28 bricks, consistent but huge
+  const std::int32_t size = 1 << 30, bricks = 1 << 28;
+  std::memcpy(&huge[4], &size, 4);
+  std::memcpy(&huge[8], &bricks, 4);
+  std::istringstream too_large(huge);
+  CHECK_FALSE(refused.load(too_large, model->size()));
   CHECK(refused.bytes() == grid.bytes());
+
+  // A grid that answers nothing reads back as one.
+  const NearestGrid empty(*model, 0.0f, 0.008f);
+  std::stringstream empty_bytes;
+  empty.save(empty_bytes);
+  CHECK(refused.load(empty_bytes, model->size()));
+  const auto& p0 = (*model)[0];
+  const float on_surface[3] = {p0.x, p0.y, p0.z};
+  float e = 0;
+  CHECK(refused.nearest(on_surface, e) == -1);
+  CHECK(refused.miss_distance() == 0.0f);
 }
