@@ -6,6 +6,7 @@
 
 #include "model_features.hpp"
 #include "sortcell/scene/atomic_file.hpp"
+#include "sortcell/scene/cache_file.hpp"
 
 namespace sortcell::localfeatures::detail {
 namespace {
@@ -13,32 +14,13 @@ namespace {
 constexpr std::uint32_t kMagic = 0x464c4353u;  // "SCLF"
 constexpr std::uint32_t kVersion = 1;
 
-struct Fnv {
-  std::uint64_t h = 1469598103934665603ull;
-  void add(const void* data, std::size_t n) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
-  }
-  template <class T>
-  void value(const T& v) {
-    add(&v, sizeof v);
-  }
-};
-
-template <class T>
-void put(std::string& out, const T& v) {
-  out.append(reinterpret_cast<const char*>(&v), sizeof v);
-}
-
-template <class T>
-bool take(std::istream& in, T& v) {
-  return static_cast<bool>(in.read(reinterpret_cast<char*>(&v), sizeof v));
-}
-
 }  // namespace
 
+using scene::cache::get;
+using scene::cache::put;
+
 std::string cache_key(const Model& model, const Options& o) {
-  Fnv fnv;
+  scene::cache::Hasher fnv;
   fnv.value(kVersion);
   for (const auto& p : model.cloud->points) {
     fnv.value(p.x), fnv.value(p.y), fnv.value(p.z), fnv.value(p.rgba);
@@ -62,8 +44,8 @@ std::optional<ModelFeatures> read_cache(const std::filesystem::path& file) {
   if (!in) return std::nullopt;
   std::uint32_t magic = 0, version = 0, points = 0, keypoints = 0, dimension = 0;
   std::uint8_t coloured = 0;
-  if (!take(in, magic) || magic != kMagic || !take(in, version) || version != kVersion ||
-      !take(in, points) || !take(in, coloured))
+  if (!get(in, magic) || magic != kMagic || !get(in, version) || version != kVersion ||
+      !get(in, points) || !get(in, coloured))
     return std::nullopt;
   ModelFeatures f;
   f.coloured = coloured != 0;
@@ -74,14 +56,14 @@ std::optional<ModelFeatures> read_cache(const std::filesystem::path& file) {
   for (std::uint32_t i = 0; i < points; ++i) {
     auto& p = (*f.cloud)[i];
     auto& n = (*f.normals)[i];
-    if (!take(in, p.x) || !take(in, p.y) || !take(in, p.z) || !take(in, p.rgba) ||
-        !take(in, n.normal_x) || !take(in, n.normal_y) || !take(in, n.normal_z))
+    if (!get(in, p.x) || !get(in, p.y) || !get(in, p.z) || !get(in, p.rgba) ||
+        !get(in, n.normal_x) || !get(in, n.normal_y) || !get(in, n.normal_z))
       return std::nullopt;
   }
-  if (!take(in, keypoints) || !take(in, dimension)) return std::nullopt;
+  if (!get(in, keypoints) || !get(in, dimension)) return std::nullopt;
   f.keypoints.resize(keypoints);
   for (auto& k : f.keypoints)
-    if (!take(in, k) || k < 0 || static_cast<std::uint32_t>(k) >= points) return std::nullopt;
+    if (!get(in, k) || k < 0 || static_cast<std::uint32_t>(k) >= points) return std::nullopt;
   f.descriptors.dimension = static_cast<int>(dimension);
   f.descriptors.values.resize(static_cast<std::size_t>(keypoints) * dimension);
   if (!in.read(reinterpret_cast<char*>(f.descriptors.values.data()),
@@ -91,7 +73,7 @@ std::optional<ModelFeatures> read_cache(const std::filesystem::path& file) {
 }
 
 Status write_cache(const std::filesystem::path& file, const ModelFeatures& f) {
-  std::string out;
+  std::ostringstream out;
   put(out, kMagic), put(out, kVersion);
   put(out, static_cast<std::uint32_t>(f.cloud->size()));
   put(out, static_cast<std::uint8_t>(f.coloured));
@@ -104,9 +86,9 @@ Status write_cache(const std::filesystem::path& file, const ModelFeatures& f) {
   put(out, static_cast<std::uint32_t>(f.keypoints.size()));
   put(out, static_cast<std::uint32_t>(f.descriptors.dimension));
   for (int k : f.keypoints) put(out, static_cast<std::int32_t>(k));
-  out.append(reinterpret_cast<const char*>(f.descriptors.values.data()),
-             f.descriptors.values.size() * sizeof(float));
-  return scene::write_file_atomic(file, out);
+  out.write(reinterpret_cast<const char*>(f.descriptors.values.data()),
+            static_cast<std::streamsize>(f.descriptors.values.size() * sizeof(float)));
+  return scene::write_file_atomic(file, out.str());
 }
 
 }  // namespace sortcell::localfeatures::detail

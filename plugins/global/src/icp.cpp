@@ -13,9 +13,9 @@
 #include <string>
 #include <utility>
 
-#include "binary_cache.hpp"
 #include "nearest_grid.hpp"
 #include "sortcell/perception/point_index.hpp"
+#include "sortcell/scene/cache_file.hpp"
 
 namespace sortcell::global {
 
@@ -149,7 +149,7 @@ void ModelAligner::Impl::nearest(std::vector<float>& queries, std::vector<int>& 
 }
 
 void ModelAligner::Impl::build_grids() const {
-  cache::Hasher key;
+  scene::cache::Hasher key;
   key.value(kGridFormat);
   for (float v : {kGridCell, kGridBand, kCoarseCell, kCoarseBand}) key.value(v);
   key.value(model->size());
@@ -160,14 +160,14 @@ void ModelAligner::Impl::build_grids() const {
       cache_dir.empty() ? std::filesystem::path() : cache_dir / "global" / name.str();
   // The file: the key, a checksum of the rest, the two grids.
   const auto checksum = [](const std::string& bytes) {
-    cache::Hasher sum;
+    scene::cache::Hasher sum;
     sum.bytes(bytes.data(), bytes.size());
     return sum.h;
   };
   if (!file.empty()) {
     std::ifstream in(file, std::ios::binary);
     std::uint64_t stored = 0, sum = 0;
-    if (in && cache::get(in, stored) && stored == key.h && cache::get(in, sum)) {
+    if (in && scene::cache::get(in, stored) && stored == key.h && scene::cache::get(in, sum)) {
       std::istringstream grids(std::string(std::istreambuf_iterator<char>(in), {}));
       if (sum == checksum(grids.str()) && grid.load(grids, model->size()) &&
           coarse.load(grids, model->size()))
@@ -181,9 +181,9 @@ void ModelAligner::Impl::build_grids() const {
   grid.save(grids);
   coarse.save(grids);
   const std::string bytes = grids.str();
-  cache::write_file(file, [&](std::ostream& out) {
-    cache::put(out, key.h);
-    cache::put(out, checksum(bytes));
+  scene::cache::write_file(file, [&](std::ostream& out) {
+    scene::cache::put(out, key.h);
+    scene::cache::put(out, checksum(bytes));
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   });
 }

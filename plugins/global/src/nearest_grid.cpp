@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "binary_cache.hpp"
+#include "sortcell/scene/cache_file.hpp"
 
 namespace sortcell::global {
 
@@ -210,18 +210,18 @@ std::size_t NearestGrid::bytes() const {
 }
 
 void NearestGrid::save(std::ostream& out) const {
-  using cache::put;
+  using scene::cache::put;
   for (int d = 0; d < 3; ++d) put(out, origin_[d]), put(out, size_[d]), put(out, bricks_[d]);
   put(out, inv_cell_), put(out, miss_distance_);
-  cache::put_vector(out, xyz_);
-  cache::put_vector(out, cloud_index_);
-  cache::put_vector(out, start_);
-  cache::put_vector(out, candidates_);
+  scene::cache::put_vector(out, xyz_);
+  scene::cache::put_vector(out, cloud_index_);
+  scene::cache::put_vector(out, start_);
+  scene::cache::put_vector(out, candidates_);
 }
 
 bool NearestGrid::load(std::istream& in, std::size_t cloud_size) {
-  using cache::get;
-  using cache::get_vector;
+  using scene::cache::get;
+  using scene::cache::get_vector;
   NearestGrid g;
   for (int d = 0; d < 3; ++d)
     if (!get(in, g.origin_[d]) || !get(in, g.size_[d]) || !get(in, g.bricks_[d])) return false;

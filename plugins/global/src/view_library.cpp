@@ -4,8 +4,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "binary_cache.hpp"
 #include "sortcell/perception/views.hpp"
+#include "sortcell/scene/cache_file.hpp"
 
 namespace sortcell::global {
 namespace {
@@ -13,11 +13,11 @@ namespace {
 constexpr std::uint32_t kCacheVersion = 3;
 constexpr std::size_t kMaxBins = 100000;  // longest histogram a cache file may hold
 
-using cache::get;
-using cache::get_vector;
-using cache::Hasher;
-using cache::put;
-using cache::put_vector;
+using scene::cache::get;
+using scene::cache::get_vector;
+using scene::cache::Hasher;
+using scene::cache::put;
+using scene::cache::put_vector;
 
 std::uint64_t cache_key(const scene::ModelLibrary& library, const ViewOptions& v,
                         const MeasureOptions& m) {
@@ -43,7 +43,7 @@ std::uint64_t cache_key(const scene::ModelLibrary& library, const ViewOptions& v
 // Views at scale 1 only: the other scales are the same measurement embedded scaled.
 void write_cache(const std::filesystem::path& file, std::uint64_t key,
                  const std::vector<View>& views) {
-  cache::write_file(file, [&](std::ostream& out) {
+  scene::cache::write_file(file, [&](std::ostream& out) {
     put(out, kCacheVersion);
     put(out, key);
     put(out, static_cast<std::uint32_t>(views.size()));

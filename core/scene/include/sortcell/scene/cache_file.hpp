@@ -1,5 +1,6 @@
-// The plugin's cache files: plain binary values, a key over what they were computed
-// from, and a write that lands whole or not at all.
+// Cache files (model views, descriptors, search grids): plain binary values, a key
+// over what they were computed from, and a write that lands whole or not at all.
+// Header-only, for the recognisers' caches in core and in plugins alike.
 #pragma once
 
 #include <cstdint>
@@ -13,7 +14,7 @@
 
 #include "sortcell/scene/atomic_file.hpp"
 
-namespace sortcell::global::cache {
+namespace sortcell::scene::cache {
 
 // FNV-1a over everything a cached result depends on.
 struct Hasher {
@@ -56,13 +57,13 @@ bool get_vector(std::istream& in, std::vector<T>& v, std::size_t max) {
 }
 
 // Writes through `write` into memory, then the whole to `file` at once
-// (scene::write_file_atomic): a reader never sees half a file. A cache that cannot be
+// (write_file_atomic): a reader never sees half a file. A cache that cannot be
 // written is no error: the next start computes it again.
 inline void write_file(const std::filesystem::path& file,
                        const std::function<void(std::ostream&)>& write) {
   std::ostringstream out;
   write(out);
-  if (out) (void)scene::write_file_atomic(file, out.str());
+  if (out) (void)write_file_atomic(file, out.str());
 }
 
-}  // namespace sortcell::global::cache
+}  // namespace sortcell::scene::cache
