@@ -169,6 +169,10 @@ class GlobalRecogniser final : public Recogniser {
         param_double("fallback_max_rmse", 0.003, 0.0, 0.1,
                      "fallback objects whose supporting points lie farther from the model (RMS, "
                      "m) are refused: a fruit fitted into a box, can or disc; 0 = no check"),
+        param_double("fallback_rescale", 0.15, 0.0, 0.5,
+                     "the fallback's sizes are chosen again within this share of its own, in "
+                     "5 % steps, by the fit and free space (its ICP cannot shrink a model too "
+                     "large); 0 = its own size"),
         param_int("explain_rounds", 1, 0, 4,
                   "after the fallback named objects in a cluster, its points no object explains "
                   "are clustered and recognised again (views, then fallback) this many times; 0 = "
@@ -207,6 +211,7 @@ class GlobalRecogniser final : public Recogniser {
     explain_rounds_ = static_cast<int>(p.get_int("explain_rounds"));
     fallback_max_rmse_ = p.get_double("fallback_max_rmse");
     fallback_min_colour_ = p.get_double("fallback_min_colour");
+    fallback_rescale_ = p.get_double("fallback_rescale");
     explain_distance_ = p.get_double("explain_distance");
     icp_mode_ = p.get_string("icp");
     icp_.iterations = static_cast<int>(p.get_int("icp_iterations"));
@@ -650,10 +655,21 @@ class GlobalRecogniser final : public Recogniser {
       log().warn("fallback on a cluster of {} points: {}", c.indices.size(), out.message());
       return {};
     }
+    // Each cluster point's squared distance (m^2) to each detection's surface: a point
+    // belongs to the detection it lies nearest, so that one fruit's size is not chosen on
+    // its neighbour's points.
+    std::vector<std::vector<float>> dist2;
+    if (fallback_rescale_ > 0)
+      for (const auto& d : out->detections) {
+        dist2.push_back(
+            squared_distances(cloud, c.indices, {static_cast<int>(d.model), d.pose, d.scale}));
+        for (float& x : dist2.back()) x *= static_cast<float>(d.scale * d.scale);
+      }
     std::vector<SceneObject> objects;
-    for (const auto& d : out->detections) {
+    for (std::size_t i = 0; i < out->detections.size(); ++i) {
+      const auto& d = out->detections[i];
       const int model = static_cast<int>(d.model);
-      const double violation = free_space_violation(frame, table, model, d.pose, d.scale);
+      double violation = free_space_violation(frame, table, model, d.pose, d.scale);
       // Its rmse is over the points within the pipeline's verify distance: the same
       // residual test as the views' fits, on that shorter reach.
       const double flat = d.support_points ? flatness(*d.support_points) : 1.0;
@@ -665,13 +681,32 @@ class GlobalRecogniser final : public Recogniser {
             views_.model(model).id, violation, d.rmse, flat, d.colour);
         continue;
       }
-      SceneObject o = sortcell::localfeatures::to_scene_object(d, views_.model(model));
+      // The fallback's similarity ICP pulls the model only towards the points it sees, so
+      // a model too large is never shrunk: its size is chosen again by free space, on the
+      // cluster's points near it.
+      sortcell::localfeatures::Detection sized = d;
+      if (fallback_rescale_ > 0) {
+        const float max2 = static_cast<float>(explain_distance_ * explain_distance_);
+        pp::Indices near;
+        for (std::size_t k = 0; k < c.indices.size(); ++k) {
+          const float own = dist2[i][k];
+          bool nearest = own <= max2;
+          for (std::size_t j = 0; j < dist2.size() && nearest; ++j) nearest = dist2[j][k] >= own;
+          if (nearest) near.push_back(c.indices[k]);
+        }
+        if (const auto resized = rescaled(cloud, near, frame, table, model, d.pose, d.scale)) {
+          sized.pose = resized->fit.pose;
+          sized.scale = resized->scale;
+          violation = resized->fit.violated;
+        }
+      }
+      SceneObject o = sortcell::localfeatures::to_scene_object(sized, views_.model(model));
       o.extra["free_space_violation"] = std::to_string(violation);
       o.extra["flatness"] = std::to_string(flat);
       o.extra["colour_agreement"] = std::to_string(d.colour);
       o.extra["recognised_by"] = "fallback";
       objects.push_back(std::move(o));
-      placed.push_back({model, d.pose, d.scale});
+      placed.push_back({model, sized.pose, sized.scale});
     }
     return objects;
   }
@@ -707,16 +742,8 @@ class GlobalRecogniser final : public Recogniser {
   pp::Indices unexplained(const Cloud& cloud, const pp::Indices& indices,
                           const std::vector<Placement>& placed) const {
     std::vector<bool> explained(indices.size(), false);
-    std::vector<float> queries;
     for (const Placement& p : placed) {
-      const Eigen::Isometry3d to_model = p.pose.inverse();
-      queries.clear();
-      for (int i : indices) {
-        const Eigen::Vector3f q =
-            ((to_model * cloud[i].getVector3fMap().cast<double>()) / p.scale).cast<float>();
-        queries.insert(queries.end(), {q.x(), q.y(), q.z()});
-      }
-      const std::vector<float> d2 = views_.aligner(p.model).squared_distances(std::move(queries));
+      const std::vector<float> d2 = squared_distances(cloud, indices, p);
       const double max2 = std::pow(explain_distance_ / p.scale, 2);
       for (std::size_t k = 0; k < indices.size(); ++k) explained[k] = explained[k] || d2[k] <= max2;
     }
@@ -724,6 +751,20 @@ class GlobalRecogniser final : public Recogniser {
     for (std::size_t k = 0; k < indices.size(); ++k)
       if (!explained[k]) rest.push_back(indices[k]);
     return rest;
+  }
+
+  // Squared distance (model units) from each point to the placed model's surface.
+  std::vector<float> squared_distances(const Cloud& cloud, const pp::Indices& indices,
+                                       const Placement& p) const {
+    const Eigen::Isometry3d to_model = p.pose.inverse();
+    std::vector<float> queries;
+    queries.reserve(3 * indices.size());
+    for (int i : indices) {
+      const Eigen::Vector3f q =
+          ((to_model * cloud[i].getVector3fMap().cast<double>()) / p.scale).cast<float>();
+      queries.insert(queries.end(), {q.x(), q.y(), q.z()});
+    }
+    return views_.aligner(p.model).squared_distances(std::move(queries));
   }
 
   // Two solid objects cannot share space: a named object whose centre lies inside an
@@ -790,6 +831,50 @@ class GlobalRecogniser final : public Recogniser {
     f.inliers = r.inlier_fraction, f.rms = s * r.rms;
     f.violated = free_space_violation(frame, table, model, f.pose, s);
     return f;
+  }
+
+  // A fit's size from free space: a model too large overhangs where the camera sees
+  // past it, one too small leaves the ends of its points unexplained. Sizes within
+  // `fallback_rescale` of s in steps of 5 % (the box centre kept) are screened like the
+  // ICP starts and the best is refined: that fit, when it is at another size and passes.
+  struct Resized {
+    Fit fit;
+    double scale = 1.0;
+  };
+  std::optional<Resized> rescaled(const Cloud& cloud, const pp::Indices& indices,
+                                  const Frame& frame, const TableFrame& table, int model,
+                                  const Eigen::Isometry3d& fitted, double s) const {
+    if (static_cast<int>(indices.size()) < cluster_.min_size) return std::nullopt;
+    const Eigen::Vector3d box_centre = views_.model(model).box_centre;
+    const Eigen::Vector3d centre = fitted * (s * box_centre);
+    auto screened_cost = [&](double scale, Eigen::Isometry3d& pose) {
+      Eigen::Isometry3d start = fitted;
+      start.translation() = centre - start.linear() * (scale * box_centre);
+      IcpResult r;
+      pose =
+          refine_pose(cloud, indices, model, start, scale, icp_points_ / 2, screen_iterations_, r);
+      const double violated =
+          free_space_violation(frame, table, model, pose, scale, kScreenFreeSpaceSamples);
+      log().trace("{} at scale {:.3f}: cost {:.5f}, violation {:.3f}", views_.model(model).id,
+                  scale, scale * r.cost, violated);
+      return scale * r.cost + icp_.max_distance * violated;  // r.cost is in model units
+    };
+    constexpr double kStep = 0.05;
+    const int steps = static_cast<int>(std::lround(fallback_rescale_ / kStep));
+    double best_cost = std::numeric_limits<double>::infinity(), best_scale = s;
+    Eigen::Isometry3d best_start, pose;
+    for (int k = -steps; k <= steps; ++k) {
+      const double scale = std::clamp(s * (1 + k * kStep), min_scale_, max_scale_);
+      const double cost = screened_cost(scale, pose);
+      if (cost < best_cost) best_cost = cost, best_scale = scale, best_start = pose;
+    }
+    if (best_scale == s) return std::nullopt;
+    const Fit f = fit(cloud, indices, frame, table, model, best_start, best_scale);
+    log().debug(
+        "{} at scale {:.3f} instead of {:.3f}: inliers {:.3f}, rms {:.4f}, violation {:.3f}",
+        views_.model(model).id, best_scale, s, f.inliers, f.rms, f.violated);
+    if (!passes(f)) return std::nullopt;
+    return Resized{f, best_scale};
   }
 
   // Points flatter than `min_flatness_ratio` times the model's flattest view are not
@@ -953,6 +1038,7 @@ class GlobalRecogniser final : public Recogniser {
   int explain_rounds_ = 1;
   double fallback_max_rmse_ = 0.003;
   double fallback_min_colour_ = 0.6;
+  double fallback_rescale_ = 0.15;
   double min_flatness_ratio_ = 0.75;
   double explain_distance_ = 0.01;
 };

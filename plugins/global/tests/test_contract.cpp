@@ -227,6 +227,50 @@ TEST_CASE("a ball resting on another: the views name one at most, the fallback b
   CHECK(by_fallback >= 1);
 }
 
+TEST_CASE("the fallback's sizes are chosen again by the fit and free space") {
+  using namespace sortcell;
+  using namespace sortcell::conformance;
+  auto lib = open_library(GlobalTraits::library());
+  TestEnvironment env;
+  // The views refuse every cluster (a tiny match distance), so the fallback names them.
+  const std::string params =
+      "{models: '" + test_model_library().string() + "', views: 24, max_match_distance: 0.01";
+  auto own = configured<Recogniser>(*lib, env, params + ", fallback_rescale: 0}");
+  auto rescaled = configured<Recogniser>(*lib, env, params + "}");
+  const Eigen::Vector3d at(0.55, 0.0, 0.0), box_centre(0, 0, 0.036);
+  const double diameter = 0.08;  // the test apple's
+  // The one object named in a frame of the ball at `size` times the model's: its
+  // position and size errors (m).
+  auto errors = [&](Recogniser& r, double size) {
+    Cloud ball;
+    for (auto p : *test_apple()) {
+      p.getVector3fMap() = static_cast<float>(size) * p.getVector3fMap() + at.cast<float>();
+      ball.push_back(p);
+    }
+    auto result =
+        r.recognise(make_frame(render_frame(&ball, Eigen::Isometry3d::Identity(), true), "ball"));
+    REQUIRE(result.ok());
+    const auto objects = named(*result);
+    REQUIRE(objects.size() == 1);
+    const SceneObject& o = objects[0];
+    CHECK(o.extra.at("recognised_by") == "fallback");
+    return std::pair{(o.pose.translation() - (at + size * box_centre)).norm(),
+                     std::abs(o.extents.maxCoeff() - size * diameter)};
+  };
+  // A ball 0.85 the model's size: the fallback's ICP leaves it near the size it
+  // started from, 9 mm too large, its centre 7 mm off.
+  const auto [own_position, own_size] = errors(*own, 0.85);
+  CHECK(own_size > 0.005);  // the test has teeth
+  CHECK(own_position > 0.004);
+  const auto [position, size] = errors(*rescaled, 0.85);
+  CHECK(size < 0.003);
+  CHECK(position < 0.003);
+  // A ball of the model's size stays within one 5 % step of it.
+  const auto [whole_position, whole_size] = errors(*rescaled, 1.0);
+  CHECK(whole_size < 0.05 * diameter + 0.001);
+  CHECK(whole_position < 0.003);
+}
+
 namespace {
 
 // The surface of a box (sides a x b x c, bottom at z = 0) in one colour, evenly sampled.
