@@ -11,6 +11,7 @@
 #include <cmath>
 #include <optional>
 #include <thread>
+#include <unordered_map>
 
 #include "features.hpp"
 #include "sortcell/localfeatures/recogniser.hpp"
@@ -31,6 +32,14 @@ constexpr double kPi = 3.14159265358979323846;
 // got 0.5 ms faster per D scene; docs/recognition.md).
 constexpr std::size_t kFreeSpaceSamples = 500;
 constexpr std::size_t kScreenFreeSpaceSamples = 150;
+// fit_along_axis: elongated points have this many times their second principal variance
+// along the first; the cluster's axis rises at most kMaxAxisTilt (rad); its fit
+// contradicts at most kAxisMaxViolation of free space, and the camera sees at least
+// kAxisMinCoverage of the model surface turned to it.
+constexpr double kMinElongation = 4.0;
+constexpr double kMaxAxisTilt = 0.7;
+constexpr double kAxisMaxViolation = 0.02;
+constexpr double kAxisMinCoverage = 0.5;
 
 double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
@@ -170,9 +179,13 @@ class GlobalRecogniser final : public Recogniser {
                      "fallback objects whose supporting points lie farther from the model (RMS, "
                      "m) are refused: a fruit fitted into a box, can or disc; 0 = no check"),
         param_double("fallback_rescale", 0.15, 0.0, 0.5,
-                     "the fallback's sizes are chosen again within this share of its own, in "
-                     "5 % steps, by the fit and free space (its ICP cannot shrink a model too "
-                     "large); 0 = its own size"),
+                     "the sizes of the fallback's objects (and of the axis fit's) are chosen "
+                     "again within this share of their own, in 5 % steps, by the fit and free "
+                     "space (the fallback's ICP cannot shrink a model too large); 0 = keep"),
+        param_bool("axis_fit", true,
+                   "a cluster the fallback names nothing in is fitted by the elongated models "
+                   "of its colour along its principal axis, however tilted (checked strictly: "
+                   "no free space contradicted, most of the model's visible surface seen)"),
         param_int("explain_rounds", 1, 0, 4,
                   "after the fallback named objects in a cluster, its points no object explains "
                   "are clustered and recognised again (views, then fallback) this many times; 0 = "
@@ -212,6 +225,7 @@ class GlobalRecogniser final : public Recogniser {
     fallback_max_rmse_ = p.get_double("fallback_max_rmse");
     fallback_min_colour_ = p.get_double("fallback_min_colour");
     fallback_rescale_ = p.get_double("fallback_rescale");
+    axis_fit_ = p.get_bool("axis_fit");
     explain_distance_ = p.get_double("explain_distance");
     icp_mode_ = p.get_string("icp");
     icp_.iterations = static_cast<int>(p.get_int("icp_iterations"));
@@ -586,16 +600,132 @@ class GlobalRecogniser final : public Recogniser {
     o.extra["free_space_violation"] = std::to_string(best.violated);
     if (!passes(best)) return unknown();
 
-    o.category = model.category;
-    o.name = model.name;
-    o.shape = model.shape;
-    o.model = model.id;
-    o.extents = s * model.extents;
-    o.size_class = model.size_class_of(o.extents.maxCoeff());
-    o.pose.linear() = pose.linear();
-    o.pose.translation() = pose * (s * model.box_centre);
+    name_as(o, v.model, pose, s);
     o.confidence = std::clamp(1.0 - c.match.distance / max_distance_, 0.0, 1.0);
     o.extra["match_distance"] = std::to_string(c.match.distance);
+    return o;
+  }
+
+  // `o` as the model `model` at `pose` (model frame -> robot frame) and scale s.
+  void name_as(SceneObject& o, int model, const Eigen::Isometry3d& pose, double s) const {
+    const auto& m = views_.model(model);
+    o.category = m.category;
+    o.name = m.name;
+    o.shape = m.shape;
+    o.model = m.id;
+    o.extents = s * m.extents;
+    o.size_class = m.size_class_of(o.extents.maxCoeff());
+    o.pose.linear() = pose.linear();
+    o.pose.translation() = pose * (s * m.box_centre);
+  }
+
+  // The principal axis of points (mean, unit axis, its length between the measure's
+  // percentiles), and whether it carries kMinElongation times the second's variance.
+  struct Axis {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero(), direction = Eigen::Vector3d::UnitX();
+    double length = 0;
+    bool elongated = false;
+  };
+  template <typename Points>
+  Axis principal_axis(const Points& points) const {
+    Axis a;
+    if (points.size() < 3) return a;
+    for (const Eigen::Vector3d& p : points) a.mean += p;
+    a.mean /= static_cast<double>(points.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const Eigen::Vector3d& p : points) cov += (p - a.mean) * (p - a.mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pca(cov);
+    a.direction = pca.eigenvectors().col(2);
+    a.elongated = pca.eigenvalues()(2) >= kMinElongation * pca.eigenvalues()(1);
+    std::vector<double> along;
+    along.reserve(points.size());
+    for (const Eigen::Vector3d& p : points) along.push_back(a.direction.dot(p));
+    std::sort(along.begin(), along.end());
+    const auto at = [&](double q) {
+      return along[static_cast<std::size_t>(q * (along.size() - 1))];
+    };
+    a.length = at(1 - measure_.percentile) - at(measure_.percentile);
+    return a;
+  }
+
+  // An elongated cluster that neither the views nor the fallback named (a banana
+  // leaning on a fruit: no view of a model resting flat matches it, and a smooth banana
+  // gives local features little to hold), fitted by each elongated model of its colour
+  // word, started with the model's principal axis along the cluster's, however tilted,
+  // at the size their lengths give. With the weakest evidence of all, the fit must
+  // contradict no free space and the camera must see most of the surface it turns to it.
+  std::optional<SceneObject> fit_along_axis(const Cloud& cloud, const Candidate& c,
+                                            const TableFrame& table, const Frame& frame) const {
+    std::vector<Eigen::Vector3d> points;
+    for (int i : c.indices) points.push_back(cloud[i].getVector3fMap().cast<double>());
+    const Axis seen = principal_axis(points);
+    const Eigen::Vector3d up = table.up.normalized();
+    if (static_cast<int>(points.size()) < cluster_.min_size || !seen.elongated ||
+        std::abs(seen.direction.dot(up)) > std::sin(kMaxAxisTilt))
+      return std::nullopt;
+    const Eigen::Vector3d side_up = (up - up.dot(seen.direction) * seen.direction).normalized();
+    const std::string colour = pp::measure_colour(cloud, c.indices).word;
+    struct Start {
+      double cost;
+      int model;
+      double s;
+      Eigen::Isometry3d pose;
+    };
+    std::optional<Start> best;
+    for (int k = 0; k < static_cast<int>(views_.library().models.size()); ++k) {
+      const auto& model = views_.model(k);
+      if (model.colour != colour) continue;
+      std::vector<Eigen::Vector3d> model_points;
+      for (const auto& p : *model.cloud) model_points.push_back(p.getVector3fMap().cast<double>());
+      const Axis own = principal_axis(model_points);
+      const double s = seen.length / own.length;
+      if (!own.elongated || s < min_scale_ || s > max_scale_) continue;
+      // Model frame: its axis, the model's up made square to it; the same in the scene.
+      const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+      const Eigen::Vector3d model_up = (z - z.dot(own.direction) * own.direction).normalized();
+      Eigen::Matrix3d in_model;
+      in_model << own.direction, model_up.cross(own.direction), model_up;
+      for (double sign : {1.0, -1.0})
+        for (double roll : {1.0, -1.0}) {
+          const Eigen::Vector3d a = sign * seen.direction, u = roll * side_up;
+          Eigen::Matrix3d in_scene;
+          in_scene << a, u.cross(a), u;
+          Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+          pose.linear() = in_scene * in_model.transpose();
+          pose.translation() = seen.mean - pose.linear() * (s * own.mean);
+          IcpResult r;
+          const Eigen::Isometry3d screened =
+              refine_pose(cloud, c.indices, k, pose, s, icp_points_ / 2, screen_iterations_, r);
+          const double cost =
+              s * r.cost + icp_.max_distance * free_space_violation(frame, table, k, screened, s,
+                                                                    kScreenFreeSpaceSamples);
+          if (!best || cost < best->cost) best = Start{cost, k, s, screened};
+        }
+    }
+    if (!best) return std::nullopt;
+    Fit f = fit(cloud, c.indices, frame, table, best->model, best->pose, best->s);
+    // The length misses what the table cut off the lower end: the size as the fallback's.
+    if (fallback_rescale_ > 0)
+      if (const auto resized =
+              rescaled(cloud, c.indices, frame, table, best->model, f.pose, best->s))
+        f = resized->fit, best->s = resized->scale;
+    const double covered = coverage(frame, best->model, f.pose, best->s);
+    log().debug(
+        "cluster of {} points fitted along its axis by {}: inliers {:.3f}, rms {:.4f}, "
+        "violation {:.3f}, coverage {:.3f}",
+        c.indices.size(), views_.model(best->model).id, f.inliers, f.rms, f.violated, covered);
+    if (!passes(f) || f.violated > kAxisMaxViolation || covered < kAxisMinCoverage ||
+        too_flat(best->model, c.measurement.flatness))
+      return std::nullopt;
+    SceneObject o;
+    o.colour = colour;
+    name_as(o, best->model, f.pose, best->s);
+    o.confidence = 1.0 - std::min(1.0, best->cost / icp_.max_distance);
+    o.extra["recognised_by"] = "axis";
+    o.extra["icp_inliers"] = std::to_string(f.inliers);
+    o.extra["icp_rms"] = std::to_string(f.rms);
+    o.extra["free_space_violation"] = std::to_string(f.violated);
+    o.extra["coverage"] = std::to_string(covered);
     return o;
   }
 
@@ -722,7 +852,11 @@ class GlobalRecogniser final : public Recogniser {
                                    const Frame& frame, int round) const {
     std::vector<Placement> placed;
     std::vector<SceneObject> objects = recognise_locally(cloud, c, table, frame, placed);
-    if (objects.empty()) return {describe_unknown(cloud, c, table)};
+    if (objects.empty()) {
+      if (axis_fit_)
+        if (auto o = fit_along_axis(cloud, c, table, frame)) return {std::move(*o)};
+      return {describe_unknown(cloud, c, table)};
+    }
     if (round >= explain_rounds_) return objects;
     for (const auto& part : pp::cluster(cloud, unexplained(cloud, c.indices, placed), cluster_)) {
       const Candidate rest = match(cloud, part, table);
@@ -959,6 +1093,35 @@ class GlobalRecogniser final : public Recogniser {
     return seen ? static_cast<double>(violated) / seen : 0.0;
   }
 
+  // The share of the fitted model's surface turned to the camera (its points nearest the
+  // camera in their pixel) that the frame sees where the model puts it (within the
+  // free-space tolerance); 0 without the image grid.
+  double coverage(const Frame& frame, int model, const Eigen::Isometry3d& pose, double s) const {
+    const Cloud& image = *frame.cloud;
+    const auto& k = frame.camera.intrinsics;
+    const int w = static_cast<int>(image.width), h = static_cast<int>(image.height);
+    if (h <= 1 || w != k.width || h != k.height) return 0.0;
+    const Eigen::Isometry3d to_camera = frame.camera.T_robot_camera.inverse() * pose;
+    std::unordered_map<long, double> nearest;  // pixel -> depth of the model's nearest point
+    for (const auto& p : *views_.model(model).cloud) {
+      const Eigen::Vector3d q = to_camera * (s * p.getVector3fMap().cast<double>());
+      if (!(q.z() > 0)) continue;
+      const long u = std::lround(k.fx * q.x() / q.z() + k.cx);
+      const long v = std::lround(k.fy * q.y() / q.z() + k.cy);
+      if (u < 0 || v < 0 || u >= w || v >= h) continue;
+      const auto [it, fresh] = nearest.emplace(v * w + u, q.z());
+      if (!fresh) it->second = std::min(it->second, q.z());
+    }
+    int turned = 0, seen = 0;
+    for (const auto& [pixel, depth] : nearest) {
+      const float z = image[static_cast<std::size_t>(pixel)].z;
+      if (!std::isfinite(z)) continue;
+      ++turned;
+      if (std::abs(z - depth) <= free_space_tolerance_) ++seen;
+    }
+    return turned ? static_cast<double>(seen) / turned : 0.0;
+  }
+
   // An object on a table rests as it was modelled, its z up; a model reconstructed
   // without its underside lets the free fit roll an elongated fruit by ~10 deg, which
   // moves its centre by millimetres. When the fit of a model that is not symmetric
@@ -1039,6 +1202,7 @@ class GlobalRecogniser final : public Recogniser {
   double fallback_max_rmse_ = 0.003;
   double fallback_min_colour_ = 0.6;
   double fallback_rescale_ = 0.15;
+  bool axis_fit_ = true;
   double min_flatness_ratio_ = 0.75;
   double explain_distance_ = 0.01;
 };

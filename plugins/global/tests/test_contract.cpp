@@ -271,6 +271,40 @@ TEST_CASE("the fallback's sizes are chosen again by the fit and free space") {
   CHECK(whole_position < 0.003);
 }
 
+TEST_CASE("a rod leaning 25 deg is fitted along its axis when nothing else names it") {
+  using namespace sortcell;
+  using namespace sortcell::conformance;
+  auto lib = open_library(GlobalTraits::library());
+  TestEnvironment env;
+  // The fallback runs but refuses what it finds (no colour agrees that well).
+  const std::string params =
+      "{models: '" + test_model_library().string() + "', views: 24, fallback_min_colour: 1.0";
+  auto without = configured<Recogniser>(*lib, env, params + ", axis_fit: false}");
+  auto with = configured<Recogniser>(*lib, env, params + "}");
+  // The rod's +x end raised by 25 deg, its lower end on the table.
+  const double tilt = 25.0 * M_PI / 180.0;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = Eigen::AngleAxisd(-tilt, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Vector3d centre(
+      0.55, 0.0, std::hypot(0.09 * std::sin(tilt), 0.02 * std::cos(tilt)));  // semi-axes 9, 2 cm
+  pose.translation() = centre - pose.linear() * Eigen::Vector3d(0, 0, 0.02);
+  const Frame frame = make_frame(render_frame(test_banana().get(), pose, true), "leaning rod");
+  auto before = without->recognise(frame);
+  auto after = with->recognise(frame);
+  REQUIRE(before.ok());
+  REQUIRE(after.ok());
+  CHECK(named(*before).empty());  // the test has teeth: views and fallback name nothing
+  const auto objects = named(*after);
+  REQUIRE(objects.size() == 1);
+  const SceneObject& rod = objects[0];
+  CHECK(rod.name == "banana");
+  CHECK(rod.extra.at("recognised_by") == "axis");
+  INFO("found at " << rod.pose.translation().transpose());
+  CHECK((rod.pose.translation() - centre).norm() < 0.01);
+  const double off_axis = std::acos(std::abs(rod.pose.linear().col(0).dot(pose.linear().col(0))));
+  CHECK(off_axis < 5.0 * M_PI / 180.0);
+}
+
 namespace {
 
 // The surface of a box (sides a x b x c, bottom at z = 0) in one colour, evenly sampled.
