@@ -185,7 +185,8 @@ class GlobalRecogniser final : public Recogniser {
         param_bool("axis_fit", true,
                    "a cluster the fallback names nothing in is fitted by the elongated models "
                    "of its colour along its principal axis, however tilted (checked strictly: "
-                   "no free space contradicted, most of the model's visible surface seen)"),
+                   "almost no free space contradicted, most of the model's visible surface "
+                   "seen)"),
         param_int("explain_rounds", 1, 0, 4,
                   "after the fallback named objects in a cluster, its points no object explains "
                   "are clustered and recognised again (views, then fallback) this many times; 0 = "
@@ -273,9 +274,15 @@ class GlobalRecogniser final : public Recogniser {
         ViewLibrary::build(std::move(*library), views, measure_, weights, ctx.cache_dir, log());
     if (!built) return built.error();
     views_ = std::move(*built);
-    for (std::size_t m = 0; m < views_.library().models.size(); ++m)
+    model_axes_.clear();
+    for (std::size_t m = 0; m < views_.library().models.size(); ++m) {
       log().debug("model {}: flattest view {:.3f}", views_.model(static_cast<int>(m)).id,
                   views_.flattest_view(static_cast<int>(m)));
+      std::vector<Eigen::Vector3d> points;
+      for (const auto& q : *views_.model(static_cast<int>(m)).cloud)
+        points.push_back(q.getVector3fMap().cast<double>());
+      model_axes_.push_back(principal_axis(points));
+    }
     log().info("{} model views ready in {:.0f} ms{}", views_.size(), ms_since(t0),
                views_.loaded_from_cache() ? " (cache)" : "");
     return configure_fallback(p.get_string("fallback"), p.get_double("fallback_min_support"),
@@ -626,8 +633,7 @@ class GlobalRecogniser final : public Recogniser {
     double length = 0;
     bool elongated = false;
   };
-  template <typename Points>
-  Axis principal_axis(const Points& points) const {
+  Axis principal_axis(const std::vector<Eigen::Vector3d>& points) const {
     Axis a;
     if (points.size() < 3) return a;
     for (const Eigen::Vector3d& p : points) a.mean += p;
@@ -653,7 +659,8 @@ class GlobalRecogniser final : public Recogniser {
   // gives local features little to hold), fitted by each elongated model of its colour
   // word, started with the model's principal axis along the cluster's, however tilted,
   // at the size their lengths give. With the weakest evidence of all, the fit must
-  // contradict no free space and the camera must see most of the surface it turns to it.
+  // contradict almost no free space, and the camera must see most of the surface it
+  // turns to it.
   std::optional<SceneObject> fit_along_axis(const Cloud& cloud, const Candidate& c,
                                             const TableFrame& table, const Frame& frame) const {
     std::vector<Eigen::Vector3d> points;
@@ -675,9 +682,7 @@ class GlobalRecogniser final : public Recogniser {
     for (int k = 0; k < static_cast<int>(views_.library().models.size()); ++k) {
       const auto& model = views_.model(k);
       if (model.colour != colour) continue;
-      std::vector<Eigen::Vector3d> model_points;
-      for (const auto& p : *model.cloud) model_points.push_back(p.getVector3fMap().cast<double>());
-      const Axis own = principal_axis(model_points);
+      const Axis& own = model_axes_[static_cast<std::size_t>(k)];
       const double s = seen.length / own.length;
       if (!own.elongated || s < min_scale_ || s > max_scale_) continue;
       // Model frame: its axis, the model's up made square to it; the same in the scene.
@@ -1203,6 +1208,7 @@ class GlobalRecogniser final : public Recogniser {
   double fallback_min_colour_ = 0.6;
   double fallback_rescale_ = 0.15;
   bool axis_fit_ = true;
+  std::vector<Axis> model_axes_;  // each model cloud's principal axis (fit_along_axis)
   double min_flatness_ratio_ = 0.75;
   double explain_distance_ = 0.01;
 };
