@@ -648,7 +648,7 @@ class GlobalRecogniser final : public Recogniser {
     for (const Eigen::Vector3d& p : points) along.push_back(a.direction.dot(p));
     std::sort(along.begin(), along.end());
     const auto at = [&](double q) {
-      return along[static_cast<std::size_t>(q * (along.size() - 1))];
+      return along[static_cast<std::size_t>(q * static_cast<double>(along.size() - 1))];
     };
     a.length = at(1 - measure_.percentile) - at(measure_.percentile);
     return a;
