@@ -243,7 +243,8 @@ TEST_CASE("the fallback's sizes are chosen again by the fit and free space") {
   // position and size errors (m).
   auto errors = [&](Recogniser& r, double size) {
     Cloud ball;
-    for (auto p : *test_apple()) {
+    const auto apple = test_apple();
+    for (auto p : *apple) {
       p.getVector3fMap() = static_cast<float>(size) * p.getVector3fMap() + at.cast<float>();
       ball.push_back(p);
     }
