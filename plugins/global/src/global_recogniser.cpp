@@ -1030,6 +1030,33 @@ class GlobalRecogniser final : public Recogniser {
            !(max_free_space_violation_ > 0 && free_space_violation > max_free_space_violation_);
   }
 
+  // Whether the frame keeps its image grid (organised, the intrinsics' size), which the
+  // free-space and coverage tests read.
+  static bool has_image_grid(const Frame& frame) {
+    const auto& k = frame.camera.intrinsics;
+    const Cloud& image = *frame.cloud;
+    return image.height > 1 && static_cast<int>(image.width) == k.width &&
+           static_cast<int>(image.height) == k.height;
+  }
+
+  // A point in the camera frame seen in the image: its pixel, the radius in pixels of
+  // `margin` (m) at its depth, and the depth. None behind the camera or where that
+  // neighbourhood leaves the image.
+  struct Pixel {
+    int u, v, r;
+    double depth;
+  };
+  static std::optional<Pixel> pixel_of(const Frame& frame, const Eigen::Vector3d& q,
+                                       double margin) {
+    if (!(q.z() > 0)) return std::nullopt;
+    const auto& k = frame.camera.intrinsics;
+    const long u = std::lround(k.fx * q.x() / q.z() + k.cx);
+    const long v = std::lround(k.fy * q.y() / q.z() + k.cy);
+    const int r = static_cast<int>(std::ceil(k.fx * margin / q.z()));
+    if (u - r < 0 || v - r < 0 || u + r >= k.width || v + r >= k.height) return std::nullopt;
+    return Pixel{static_cast<int>(u), static_cast<int>(v), r, q.z()};
+  }
+
   // The fraction of the fitted model's points (at pose, scale s) behind which the
   // sensor saw something farther away: free space where the model claims matter.
   // A disc or a box of a fruit's colour and footprint fits a fruit's view from the
@@ -1043,19 +1070,13 @@ class GlobalRecogniser final : public Recogniser {
   double free_space_violation(const Frame& frame, const TableFrame& table, int model,
                               const Eigen::Isometry3d& pose, double s,
                               std::size_t samples = kFreeSpaceSamples) const {
+    if (!has_image_grid(frame)) return 0.0;
     const Cloud& image = *frame.cloud;
-    const auto& k = frame.camera.intrinsics;
-    const int w = static_cast<int>(image.width), h = static_cast<int>(image.height);
-    if (h <= 1 || w != k.width || h != k.height) return 0.0;
     const Cloud& points = *views_.model(model).cloud;
     const Eigen::Isometry3d to_camera = frame.camera.T_robot_camera.inverse() * pose;
     const std::size_t step = std::max<std::size_t>(1, points.size() / samples);
     // The model points in the image first, then their neighbourhoods, each fetched a few
     // points ahead of the one tested (the frame is megabytes: its reads miss the cache).
-    struct Pixel {
-      int u, v, r;
-      double depth;
-    };
     std::vector<Pixel> pixels;
     pixels.reserve(points.size() / step + 1);
     int seen = 0, violated = 0;
@@ -1065,13 +1086,8 @@ class GlobalRecogniser final : public Recogniser {
         ++seen, ++violated;
         continue;
       }
-      const Eigen::Vector3d q = to_camera * m;
-      if (!(q.z() > 0)) continue;
-      const int u = static_cast<int>(std::lround(k.fx * q.x() / q.z() + k.cx));
-      const int v = static_cast<int>(std::lround(k.fy * q.y() / q.z() + k.cy));
-      const int r = static_cast<int>(std::ceil(k.fx * free_space_margin_ / q.z()));
-      if (u - r < 0 || v - r < 0 || u + r >= w || v + r >= h) continue;
-      pixels.push_back({u, v, r, q.z()});
+      if (const auto pixel = pixel_of(frame, to_camera * m, free_space_margin_))
+        pixels.push_back(*pixel);
     }
     constexpr std::size_t kAhead = 8;
     for (std::size_t i = 0; i < pixels.size(); ++i) {
@@ -1102,20 +1118,16 @@ class GlobalRecogniser final : public Recogniser {
   // camera in their pixel) that the frame sees where the model puts it (within the
   // free-space tolerance); 0 without the image grid.
   double coverage(const Frame& frame, int model, const Eigen::Isometry3d& pose, double s) const {
+    if (!has_image_grid(frame)) return 0.0;
     const Cloud& image = *frame.cloud;
-    const auto& k = frame.camera.intrinsics;
-    const int w = static_cast<int>(image.width), h = static_cast<int>(image.height);
-    if (h <= 1 || w != k.width || h != k.height) return 0.0;
     const Eigen::Isometry3d to_camera = frame.camera.T_robot_camera.inverse() * pose;
     std::unordered_map<long, double> nearest;  // pixel -> depth of the model's nearest point
     for (const auto& p : *views_.model(model).cloud) {
-      const Eigen::Vector3d q = to_camera * (s * p.getVector3fMap().cast<double>());
-      if (!(q.z() > 0)) continue;
-      const long u = std::lround(k.fx * q.x() / q.z() + k.cx);
-      const long v = std::lround(k.fy * q.y() / q.z() + k.cy);
-      if (u < 0 || v < 0 || u >= w || v >= h) continue;
-      const auto [it, fresh] = nearest.emplace(v * w + u, q.z());
-      if (!fresh) it->second = std::min(it->second, q.z());
+      const auto pixel = pixel_of(frame, to_camera * (s * p.getVector3fMap().cast<double>()), 0);
+      if (!pixel) continue;
+      const auto [it, fresh] =
+          nearest.emplace(static_cast<long>(pixel->v) * image.width + pixel->u, pixel->depth);
+      if (!fresh) it->second = std::min(it->second, pixel->depth);
     }
     int turned = 0, seen = 0;
     for (const auto& [pixel, depth] : nearest) {
