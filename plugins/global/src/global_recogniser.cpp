@@ -12,6 +12,7 @@
 #include <optional>
 #include <thread>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "features.hpp"
 #include "sortcell/localfeatures/recogniser.hpp"
@@ -32,6 +33,10 @@ constexpr double kPi = 3.14159265358979323846;
 // got 0.5 ms faster per D scene; docs/recognition.md).
 constexpr std::size_t kFreeSpaceSamples = 500;
 constexpr std::size_t kScreenFreeSpaceSamples = 150;
+// The finer yaws are tried only for a cluster whose border meets nearer surfaces on at
+// most this share: where a neighbour hides part of a fruit, its silhouette no longer
+// pins the yaw and a wrong one can fit the rest better.
+constexpr double kFineYawsMaxOccluded = 0.05;
 // fit_along_axis: elongated points have this many times their second principal variance
 // along the first; the cluster's axis rises at most kMaxAxisTilt (rad); its fit
 // contradicts at most kAxisMaxViolation of free space, and the camera sees at least
@@ -128,6 +133,13 @@ class GlobalRecogniser final : public Recogniser {
         param_int("icp_iterations", 8, 1, 200, "ICP iterations"),
         param_int("icp_screen_iterations", 4, 1, 200,
                   "ICP iterations of the short fits that rank a cluster's start poses"),
+        param_double("clean_violation", 0.01, 0.0, 1.0,
+                     "a views' fit contradicting more than this share of free space is "
+                     "searched again from every start and `fine_yaws` more (unless "
+                     "neighbours hide part of its cluster); the lowest cost wins"),
+        param_int("fine_yaws", 12, 0, 72,
+                  "resting yaws, evenly spread, tried in that search besides the quarter "
+                  "turns; 0 = none (the other starts are still refined)"),
         param_int("icp_points", 200, 10, 100000, "cluster points (evenly spread) the ICP fits"),
         param_string("icp_metric", "plane",
                      "what ICP minimises: distances to the nearest model "
@@ -231,6 +243,8 @@ class GlobalRecogniser final : public Recogniser {
     icp_mode_ = p.get_string("icp");
     icp_.iterations = static_cast<int>(p.get_int("icp_iterations"));
     screen_iterations_ = static_cast<int>(p.get_int("icp_screen_iterations"));
+    clean_violation_ = p.get_double("clean_violation");
+    fine_yaws_ = static_cast<int>(p.get_int("fine_yaws"));
     icp_points_ = static_cast<std::size_t>(p.get_int("icp_points"));
     icp_.point_to_plane = p.get_string("icp_metric") == "plane";
     icp_.max_distance = p.get_double("icp_max_distance");
@@ -543,59 +557,43 @@ class GlobalRecogniser final : public Recogniser {
       // "Symmetric" models get the same: a carambola on its side is not symmetric
       // about the vertical.
       std::vector<Eigen::Isometry3d> starts{pose};
-      {
-        const Eigen::Vector3d centre = pose * (s * model.box_centre);
-        Eigen::Isometry3d turned = Eigen::Isometry3d::Identity();
-        turned.linear() = Eigen::AngleAxisd(kPi, table.up.normalized()).toRotationMatrix();
-        turned.translation() = centre - turned.linear() * centre;
-        starts.push_back(turned * pose);
-        auto add = [&](const Eigen::Matrix3d& R_frame_model) {
+      const Eigen::Vector3d centre = pose * (s * model.box_centre);
+      Eigen::Isometry3d turned = Eigen::Isometry3d::Identity();
+      turned.linear() = Eigen::AngleAxisd(kPi, table.up.normalized()).toRotationMatrix();
+      turned.translation() = centre - turned.linear() * centre;
+      starts.push_back(turned * pose);
+      // The model as it rests (its z up, as it was modelled on a table), its long side
+      // along the cluster's, and across it: the views sample the yaw only coarsely, and
+      // the visible half of a nearly round fruit (lemon, peach) spreads along no
+      // reliable direction. (Trying the model's other near views instead was slower and
+      // found less: docs/recognition.md.)
+      const double yaw = principal_yaw(cloud, c.indices, m, table) -
+                         (model.extents.y() > model.extents.x() ? kPi / 2 : 0.0);
+      auto add_resting = [&](int turns) {
+        for (int k = 0; k < turns; ++k) {
           Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-          p.linear() = m.axes * R_frame_model;
-          const bool seen = std::any_of(starts.begin(), starts.end(), [&](const auto& q) {
+          p.linear() =
+              m.axes * Eigen::AngleAxisd(yaw + 2 * kPi * k / turns, Eigen::Vector3d::UnitZ())
+                           .toRotationMatrix();
+          auto near = [&](const Eigen::Isometry3d& q) {
             return Eigen::AngleAxisd(q.linear().transpose() * p.linear()).angle() < 0.35;
-          });
-          if (seen) return;
+          };
+          if (std::any_of(starts.begin(), starts.end(), near)) continue;
           p.translation() = centre - p.linear() * (s * model.box_centre);
           starts.push_back(p);
-        };
-        // The model as it rests (its z up, as it was modelled on a table), its long side
-        // along the cluster's, and across it: the views sample the yaw only coarsely, and
-        // the visible half of a nearly round fruit (lemon, peach) spreads along no
-        // reliable direction. (Trying the model's other near views instead was slower and
-        // found less: docs/recognition.md.)
-        const double yaw = principal_yaw(cloud, c.indices, m, table) -
-                           (model.extents.y() > model.extents.x() ? kPi / 2 : 0.0);
-        for (double turn : {0.0, kPi / 2, kPi, 1.5 * kPi})
-          add(Eigen::AngleAxisd(yaw + turn, Eigen::Vector3d::UnitZ()).toRotationMatrix());
-      }
-      // Screen the starts with a short ICP on few points, then refine the best fully.
-      // A start's cost is the truncated mean distance of the cluster to the model plus
-      // the model's free-space violation, each contradicted model point counted like
-      // an outlier: a banana the wrong way round can fit its visible points about as
-      // well, but puts matter where the camera sees the table.
-      std::vector<std::pair<double, Eigen::Isometry3d>> ranked;  // screened cost, pose
-      for (const auto& start : starts) {
-        IcpResult r;
-        const Eigen::Isometry3d screened = refine_pose(cloud, c.indices, v.model, start, s,
-                                                       icp_points_ / 2, screen_iterations_, r);
-        ranked.emplace_back(
-            r.cost + icp_.max_distance * free_space_violation(frame, table, v.model, screened, s,
-                                                              kScreenFreeSpaceSamples),
-            screened);
-      }
-      std::stable_sort(ranked.begin(), ranked.end(),
-                       [](const auto& a, const auto& b) { return a.first < b.first; });
-      // Verification: the model must explain most of the cluster once aligned, and the
-      // camera must not see through it. The best screened start is refined; when its fit
-      // fails either check, the next (the short screening fit can rank a wrong way
-      // round first), and when all fail, the best one's failure is reported.
-      for (std::size_t k = 0; k < ranked.size(); ++k) {
-        const Fit f = fit(cloud, c.indices, frame, table, v.model, ranked[k].second, s);
-        log().debug("start {} of {} (screened {:.4f}): inliers {:.3f}, free-space violation {:.3f}",
-                    k + 1, ranked.size(), ranked[k].first, f.inliers, f.violated);
-        if (k == 0 || passes(f)) best = f;
-        if (passes(best)) break;
+        }
+      };
+      add_resting(4);
+      best = *best_start(cloud, c.indices, frame, table, v.model, s, starts, true);
+      // A fit that passes but still contradicts some free space may be a pear seen
+      // end-on, whose visible cap spreads along no direction: every start and the
+      // resting model at finer yaws are refined, and the lowest cost wins. (A fit that
+      // fails is left to the fallback: finer yaws found wrong poses that passed.)
+      if (passes(best) && best.violated > clean_violation_ &&
+          occluded_share(frame, c.indices) <= kFineYawsMaxOccluded) {
+        add_resting(fine_yaws_);
+        const Fit all = *best_start(cloud, c.indices, frame, table, v.model, s, starts, false);
+        if (passes(all) && all.cost < best.cost) best = all;
       }
       if (passes(best)) rest_on_table(cloud, c.indices, frame, table, v.model, s, best);
       o.extra["icp_inliers"] = std::to_string(best.inliers);
@@ -957,7 +955,45 @@ class GlobalRecogniser final : public Recogniser {
   struct Fit {
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     double inliers = 1.0, violated = 0.0, rms = 0.0;
+    double cost = 0.0;  // the screening cost after the full ICP (m)
   };
+
+  // Screen the starts with a short ICP on few points, then refine them fully in the
+  // order of their screened cost: the truncated mean distance of the cluster to the model
+  // plus the model's free-space violation, each contradicted model point counted like an
+  // outlier (a banana the wrong way round can fit its visible points about as well, but
+  // puts matter where the camera sees the table). With `first`, the first fit that passes
+  // the checks wins (the short screening fit can rank a wrong way round first); else
+  // every start is refined and the passing fit of lowest cost wins. When all fail, the
+  // best-screened one's failure is returned.
+  std::optional<Fit> best_start(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
+                                const TableFrame& table, int model, double s,
+                                const std::vector<Eigen::Isometry3d>& starts, bool first) const {
+    if (starts.empty()) return std::nullopt;
+    std::vector<std::pair<double, Eigen::Isometry3d>> ranked;  // screened cost, pose
+    for (const auto& start : starts) {
+      IcpResult r;
+      const Eigen::Isometry3d screened =
+          refine_pose(cloud, indices, model, start, s, icp_points_ / 2, screen_iterations_, r);
+      ranked.emplace_back(
+          r.cost + icp_.max_distance * free_space_violation(frame, table, model, screened, s,
+                                                            kScreenFreeSpaceSamples),
+          screened);
+    }
+    std::stable_sort(ranked.begin(), ranked.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    Fit best;
+    for (std::size_t k = 0; k < ranked.size(); ++k) {
+      const Fit f = fit(cloud, indices, frame, table, model, ranked[k].second, s);
+      log().debug(
+          "start {} of {} (screened {:.4f}): inliers {:.3f}, free-space violation {:.3f}, "
+          "cost {:.4f}",
+          k + 1, ranked.size(), ranked[k].first, f.inliers, f.violated, f.cost);
+      if (k == 0 || (passes(f) && (!passes(best) || f.cost < best.cost))) best = f;
+      if (first && passes(best)) break;
+    }
+    return best;
+  }
 
   // The full ICP from `start` (turning only about `axis` when given), then the
   // free-space check of where it ends.
@@ -969,6 +1005,7 @@ class GlobalRecogniser final : public Recogniser {
     f.pose = refine_pose(cloud, indices, model, start, s, icp_points_, icp_.iterations, r, axis);
     f.inliers = r.inlier_fraction, f.rms = s * r.rms;
     f.violated = free_space_violation(frame, table, model, f.pose, s);
+    f.cost = s * r.cost + icp_.max_distance * f.violated;
     return f;
   }
 
@@ -1114,6 +1151,32 @@ class GlobalRecogniser final : public Recogniser {
     return seen ? static_cast<double>(violated) / seen : 0.0;
   }
 
+  // The share of a cluster's border pixels (its 4-neighbours outside it, with a return)
+  // whose surface lies nearer the camera than the cluster's by the free-space
+  // tolerance: how much of its silhouette a neighbour in front cuts. 0 without the
+  // image grid.
+  double occluded_share(const Frame& frame, const pp::Indices& indices) const {
+    if (!has_image_grid(frame)) return 0.0;
+    const Cloud& image = *frame.cloud;
+    const int w = static_cast<int>(image.width), h = static_cast<int>(image.height);
+    const std::unordered_set<int> in(indices.begin(), indices.end());
+    int border = 0, nearer = 0;
+    for (int i : indices) {
+      const float z = image[static_cast<std::size_t>(i)].z;
+      const int u = i % w, v = i / w;
+      for (auto [du, dv] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+        if (u + du < 0 || u + du >= w || v + dv < 0 || v + dv >= h) continue;
+        const int j = i + dv * w + du;
+        if (in.count(j)) continue;
+        const float zj = image[static_cast<std::size_t>(j)].z;
+        if (!std::isfinite(zj)) continue;
+        ++border;
+        if (zj < z - free_space_tolerance_) ++nearer;
+      }
+    }
+    return border ? static_cast<double>(nearer) / border : 0.0;
+  }
+
   // The share of the fitted model's surface turned to the camera (its points nearest the
   // camera in their pixel) that the frame sees where the model puts it (within the
   // free-space tolerance); 0 without the image grid.
@@ -1211,6 +1274,8 @@ class GlobalRecogniser final : public Recogniser {
   double rest_max_tilt_deg_ = 20, rest_rms_tolerance_ = 0.25;
   std::size_t icp_points_ = 200;
   int screen_iterations_ = 4;
+  double clean_violation_ = 0.01;
+  int fine_yaws_ = 12;
   double max_distance_ = 1.25, min_scale_ = 0.8, max_scale_ = 1.2;
   int max_split_ = 1;
   pp::ClusterOptions colour_split_;  // chromaticity_tolerance 0: no colour split

@@ -25,3 +25,13 @@ target_link_libraries(global_icp_test PRIVATE sortcell::conformance sortcell::sc
                       sortcell::perception pcl_features pcl_search pcl_kdtree)
 sortcell_target_defaults(global_icp_test)
 add_test(NAME global_icp_test COMMAND global_icp_test)
+
+add_executable(global_fruit_test test_fruit.cpp)
+target_link_libraries(global_fruit_test PRIVATE sortcell::conformance sortcell::render)
+add_dependencies(global_fruit_test sortcell_plugin_global)
+target_compile_definitions(global_fruit_test PRIVATE
+  SORTCELL_TEST_PLUGIN="$<TARGET_FILE:sortcell_plugin_global>"
+  SORTCELL_CONFIGS="${CMAKE_SOURCE_DIR}/configs")
+sortcell_target_defaults(global_fruit_test)
+add_test(NAME global_fruit_test COMMAND global_fruit_test)
+set_tests_properties(global_fruit_test PROPERTIES LABELS "contract")
