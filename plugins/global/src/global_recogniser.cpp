@@ -584,7 +584,7 @@ class GlobalRecogniser final : public Recogniser {
         }
       };
       add_resting(4);
-      best = *best_start(cloud, c.indices, frame, table, v.model, s, starts, true);
+      best = best_start(cloud, c.indices, frame, table, v.model, s, starts, true);
       // A fit that passes but still contradicts some free space may be a pear seen
       // end-on, whose visible cap spreads along no direction: every start and the
       // resting model at finer yaws are refined, and the lowest cost wins. (A fit that
@@ -592,7 +592,7 @@ class GlobalRecogniser final : public Recogniser {
       if (passes(best) && best.violated > clean_violation_ &&
           occluded_share(frame, c.indices) <= kFineYawsMaxOccluded) {
         add_resting(fine_yaws_);
-        const Fit all = *best_start(cloud, c.indices, frame, table, v.model, s, starts, false);
+        const Fit all = best_start(cloud, c.indices, frame, table, v.model, s, starts, false);
         if (passes(all) && all.cost < best.cost) best = all;
       }
       if (passes(best)) rest_on_table(cloud, c.indices, frame, table, v.model, s, best);
@@ -965,11 +965,10 @@ class GlobalRecogniser final : public Recogniser {
   // puts matter where the camera sees the table). With `first`, the first fit that passes
   // the checks wins (the short screening fit can rank a wrong way round first); else
   // every start is refined and the passing fit of lowest cost wins. When all fail, the
-  // best-screened one's failure is returned.
-  std::optional<Fit> best_start(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
-                                const TableFrame& table, int model, double s,
-                                const std::vector<Eigen::Isometry3d>& starts, bool first) const {
-    if (starts.empty()) return std::nullopt;
+  // best-screened one's failure is returned. `starts` is not empty.
+  Fit best_start(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
+                 const TableFrame& table, int model, double s,
+                 const std::vector<Eigen::Isometry3d>& starts, bool first) const {
     std::vector<std::pair<double, Eigen::Isometry3d>> ranked;  // screened cost, pose
     for (const auto& start : starts) {
       IcpResult r;
@@ -1038,14 +1037,14 @@ class GlobalRecogniser final : public Recogniser {
     constexpr double kStep = 0.05;
     const int steps = static_cast<int>(std::lround(fallback_rescale_ / kStep));
     double best_cost = std::numeric_limits<double>::infinity(), best_scale = s;
-    Eigen::Isometry3d best_start, pose;
+    Eigen::Isometry3d best_screened, pose;
     for (int k = -steps; k <= steps; ++k) {
       const double scale = std::clamp(s * (1 + k * kStep), min_scale_, max_scale_);
       const double cost = screened_cost(scale, pose);
-      if (cost < best_cost) best_cost = cost, best_scale = scale, best_start = pose;
+      if (cost < best_cost) best_cost = cost, best_scale = scale, best_screened = pose;
     }
     if (best_scale == s) return std::nullopt;
-    const Fit f = fit(cloud, indices, frame, table, model, best_start, best_scale);
+    const Fit f = fit(cloud, indices, frame, table, model, best_screened, best_scale);
     log().debug(
         "{} at scale {:.3f} instead of {:.3f}: inliers {:.3f}, rms {:.4f}, violation {:.3f}",
         views_.model(model).id, best_scale, s, f.inliers, f.rms, f.violated);
