@@ -170,7 +170,7 @@ class GlobalRecogniser final : public Recogniser {
         param_double("rest_max_tilt_deg", 30.0, 0.0, 90.0,
                      "fits of models that are not symmetric leaning less than this (deg) are "
                      "tried upright, turning only about the table's normal; 0 = never"),
-        param_double("rest_rms_tolerance", 0.25, 0.0, 10.0,
+        param_double("rest_rms_tolerance", 0.5, 0.0, 10.0,
                      "the upright fit is kept when its inlier RMS is at most this fraction "
                      "above the free fit's"),
         param_string("fallback", "cshot",
@@ -1270,7 +1270,7 @@ class GlobalRecogniser final : public Recogniser {
   double rms_bound_ = 0.0027;  // icp_max_rms_ grown by this frame's noise (set per frame)
   double free_space_tolerance_ = 0.01, free_space_margin_ = 0.005;
   double max_free_space_violation_ = 0.15;
-  double rest_max_tilt_deg_ = 30, rest_rms_tolerance_ = 0.25;
+  double rest_max_tilt_deg_ = 30, rest_rms_tolerance_ = 0.5;
   std::size_t icp_points_ = 200;
   int screen_iterations_ = 4;
   double clean_violation_ = 0.01;
