@@ -696,12 +696,8 @@ class GlobalRecogniser final : public Recogniser {
           Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
           pose.linear() = in_scene * in_model.transpose();
           pose.translation() = seen.mean - pose.linear() * (s * own.mean);
-          IcpResult r;
-          const Eigen::Isometry3d screened =
-              refine_pose(cloud, c.indices, k, pose, s, icp_points_ / 2, screen_iterations_, r);
-          const double cost =
-              s * r.cost + icp_.max_distance * free_space_violation(frame, table, k, screened, s,
-                                                                    kScreenFreeSpaceSamples);
+          Eigen::Isometry3d screened;
+          const double cost = screened_cost(cloud, c.indices, frame, table, k, pose, s, screened);
           if (!best || cost < best->cost) best = Start{cost, k, s, screened};
         }
     }
@@ -994,6 +990,21 @@ class GlobalRecogniser final : public Recogniser {
     return best;
   }
 
+  // A start screened: the short ICP on half the points from `start` (its end in
+  // `screened`), then its cost (m): the truncated mean distance plus `icp_max_distance`
+  // per contradicted share of free space, read on few model points.
+  double screened_cost(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
+                       const TableFrame& table, int model, const Eigen::Isometry3d& start, double s,
+                       Eigen::Isometry3d& screened) const {
+    IcpResult r;
+    screened = refine_pose(cloud, indices, model, start, s, icp_points_ / 2, screen_iterations_, r);
+    const double violated =
+        free_space_violation(frame, table, model, screened, s, kScreenFreeSpaceSamples);
+    log().trace("{} at scale {:.3f}: cost {:.5f}, violation {:.3f}", views_.model(model).id, s,
+                s * r.cost, violated);
+    return s * r.cost + icp_.max_distance * violated;  // r.cost is in model units
+  }
+
   // The full ICP from `start` (turning only about `axis` when given), then the
   // free-space check of where it ends.
   Fit fit(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
@@ -1022,17 +1033,10 @@ class GlobalRecogniser final : public Recogniser {
     if (static_cast<int>(indices.size()) < cluster_.min_size) return std::nullopt;
     const Eigen::Vector3d box_centre = views_.model(model).box_centre;
     const Eigen::Vector3d centre = fitted * (s * box_centre);
-    auto screened_cost = [&](double scale, Eigen::Isometry3d& pose) {
+    auto sized_cost = [&](double scale, Eigen::Isometry3d& pose) {
       Eigen::Isometry3d start = fitted;
       start.translation() = centre - start.linear() * (scale * box_centre);
-      IcpResult r;
-      pose =
-          refine_pose(cloud, indices, model, start, scale, icp_points_ / 2, screen_iterations_, r);
-      const double violated =
-          free_space_violation(frame, table, model, pose, scale, kScreenFreeSpaceSamples);
-      log().trace("{} at scale {:.3f}: cost {:.5f}, violation {:.3f}", views_.model(model).id,
-                  scale, scale * r.cost, violated);
-      return scale * r.cost + icp_.max_distance * violated;  // r.cost is in model units
+      return screened_cost(cloud, indices, frame, table, model, start, scale, pose);
     };
     constexpr double kStep = 0.05;
     const int steps = static_cast<int>(std::lround(fallback_rescale_ / kStep));
@@ -1040,7 +1044,7 @@ class GlobalRecogniser final : public Recogniser {
     Eigen::Isometry3d best_screened, pose;
     for (int k = -steps; k <= steps; ++k) {
       const double scale = std::clamp(s * (1 + k * kStep), min_scale_, max_scale_);
-      const double cost = screened_cost(scale, pose);
+      const double cost = sized_cost(scale, pose);
       if (cost < best_cost) best_cost = cost, best_scale = scale, best_screened = pose;
     }
     if (best_scale == s) return std::nullopt;

@@ -18,12 +18,17 @@ using sortcell::conformance::test_apple;
 using sortcell::conformance::test_banana;
 using sortcell::conformance::test_model_library;
 
+// The parameters of `global` on the test library at 24 views, then `more` (flow-map
+// entries); the map is left open for the caller to add to or close.
+std::string open_params(const std::string& more = "") {
+  return "{models: '" + test_model_library().string() + "', views: 24" +
+         (more.empty() ? "" : ", " + more);
+}
+
 struct GlobalTraits {
   using Interface = sortcell::Recogniser;
   static std::string library() { return SORTCELL_TEST_PLUGIN; }
-  static std::string recognition_params() {
-    return "{models: '" + test_model_library().string() + "', views: 24}";
-  }
+  static std::string recognition_params() { return open_params() + "}"; }
   static std::string valid_params() { return recognition_params(); }
   static std::vector<std::string> invalid_params() {
     return {"{}",  // models is required
@@ -52,8 +57,7 @@ void check_refused(const std::string& others, const std::string& check_off,
   using namespace sortcell::conformance;
   auto lib = open_library(GlobalTraits::library());
   TestEnvironment env;
-  const std::string params =
-      "{models: '" + test_model_library().string() + "', views: 24, " + others;
+  const std::string params = open_params(others);
   auto unchecked = configured<sortcell::Recogniser>(*lib, env, params + ", " + check_off + "}");
   auto checked = configured<sortcell::Recogniser>(*lib, env, params + "}");
   auto without = unchecked->recognise(frame);
@@ -193,8 +197,7 @@ TEST_CASE("a ball resting on another: the views name one at most, the fallback b
   using namespace sortcell::conformance;
   auto lib = open_library(GlobalTraits::library());
   TestEnvironment env;
-  auto views_only = configured<Recogniser>(
-      *lib, env, "{models: '" + test_model_library().string() + "', views: 24, fallback: none}");
+  auto views_only = configured<Recogniser>(*lib, env, open_params("fallback: none") + "}");
   auto with_fallback = configured<Recogniser>(*lib, env, GlobalTraits::recognition_params());
   // The upper ball sits in the lower one's top, 2 cm beside its axis.
   const Eigen::Vector3d lower(0.55, 0.0, 0.0), upper(0.55, 0.02, 0.065);
@@ -233,8 +236,7 @@ TEST_CASE("the fallback's sizes are chosen again by the fit and free space") {
   auto lib = open_library(GlobalTraits::library());
   TestEnvironment env;
   // The views refuse every cluster (a tiny match distance), so the fallback names them.
-  const std::string params =
-      "{models: '" + test_model_library().string() + "', views: 24, max_match_distance: 0.01";
+  const std::string params = open_params("max_match_distance: 0.01");
   auto own = configured<Recogniser>(*lib, env, params + ", fallback_rescale: 0}");
   auto rescaled = configured<Recogniser>(*lib, env, params + "}");
   const Eigen::Vector3d at(0.55, 0.0, 0.0), box_centre(0, 0, 0.036);
@@ -278,8 +280,7 @@ TEST_CASE("a rod leaning 25 deg is fitted along its axis when nothing else names
   auto lib = open_library(GlobalTraits::library());
   TestEnvironment env;
   // The fallback runs but refuses what it finds (no colour agrees that well).
-  const std::string params =
-      "{models: '" + test_model_library().string() + "', views: 24, fallback_min_colour: 1.0";
+  const std::string params = open_params("fallback_min_colour: 1.0");
   auto without = configured<Recogniser>(*lib, env, params + ", axis_fit: false}");
   auto with = configured<Recogniser>(*lib, env, params + "}");
   // The rod's +x end raised by 25 deg, its lower end on the table.
@@ -401,8 +402,7 @@ TEST_CASE("what the fallback's objects leave unexplained is recognised again") {
   TestEnvironment env;
   // No colour split: the row is one cluster of several colours, which the split
   // (next test) would part before the fallback sees it.
-  const std::string params =
-      "{models: '" + test_model_library().string() + "', views: 24, colour_split: 0";
+  const std::string params = open_params("colour_split: 0");
   auto once = configured<Recogniser>(*lib, env, params + ", explain_rounds: 0}");
   auto again = configured<Recogniser>(*lib, env, params + "}");
   const Row row;
@@ -426,8 +426,7 @@ TEST_CASE("touching objects of different colours are parted by colour before mat
   // Views only: what names the three is the split, not the fallback. Where the parts
   // touch, each hides a little of the other, so the views match less closely than the
   // default distance (which leaves such parts to the fallback) asks.
-  const std::string params = "{models: '" + test_model_library().string() +
-                             "', views: 24, fallback: none, max_match_distance: 2.5";
+  const std::string params = open_params("fallback: none, max_match_distance: 2.5");
   auto whole = configured<Recogniser>(*lib, env, params + ", colour_split: 0}");
   auto parted = configured<Recogniser>(*lib, env, params + "}");
   const Row row;
@@ -485,8 +484,7 @@ TEST_CASE("a noisy frame's residual bound grows by the noise its table shows") {
   const Frame frame = make_frame(cloud, "noisy ball");
   auto lib = open_library(GlobalTraits::library());
   TestEnvironment env;
-  const std::string params = "{models: '" + test_model_library().string() +
-                             "', views: 24, max_free_space_violation: 0, fallback: none";
+  const std::string params = open_params("max_free_space_violation: 0, fallback: none");
   auto fixed = configured<Recogniser>(*lib, env, params + ", icp_max_rms_noise: 0}");
   auto grown = configured<Recogniser>(*lib, env, params + "}");
   auto refused = fixed->recognise(frame);
