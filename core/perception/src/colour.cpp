@@ -113,27 +113,49 @@ ColourEstimate measure_colour(const Cloud& cloud, const Indices& indices,
   return out;
 }
 
+std::size_t histogram_bins(const ColourHistogramOptions& o) {
+  return static_cast<std::size_t>(o.hue_bins * o.sat_bins + o.grey_bins);
+}
+
+std::size_t histogram_bin(const Hsv& c, const ColourHistogramOptions& o) {
+  const int chromatic = o.hue_bins * o.sat_bins;
+  if (c.s < o.grey_saturation || c.v < o.black_value)
+    return static_cast<std::size_t>(chromatic +
+                                    std::min(o.grey_bins - 1, static_cast<int>(c.v * o.grey_bins)));
+  const int hb = std::min(o.hue_bins - 1, static_cast<int>(c.h / 360.f * o.hue_bins));
+  const float s = (c.s - o.grey_saturation) / (1.f - o.grey_saturation);
+  const int sb = std::min(o.sat_bins - 1, static_cast<int>(s * o.sat_bins));
+  return static_cast<std::size_t>(sb * o.hue_bins + hb);
+}
+
 std::vector<float> colour_histogram(const Cloud& cloud, const Indices& indices,
                                     const ColourHistogramOptions& o) {
-  const int chromatic = o.hue_bins * o.sat_bins;
-  std::vector<float> hist(static_cast<std::size_t>(chromatic + o.grey_bins), 0.f);
+  std::vector<float> hist(histogram_bins(o), 0.f);
   if (indices.empty()) return hist;
   for (int i : indices) {
     const auto& p = cloud[i];
-    const Hsv c = to_hsv(p.r, p.g, p.b);
-    int bin;
-    if (c.s < o.grey_saturation || c.v < o.black_value) {
-      bin = chromatic + std::min(o.grey_bins - 1, static_cast<int>(c.v * o.grey_bins));
-    } else {
-      const int hb = std::min(o.hue_bins - 1, static_cast<int>(c.h / 360.f * o.hue_bins));
-      const float s = (c.s - o.grey_saturation) / (1.f - o.grey_saturation);
-      const int sb = std::min(o.sat_bins - 1, static_cast<int>(s * o.sat_bins));
-      bin = sb * o.hue_bins + hb;
-    }
-    hist[bin] += 1.f;
+    hist[histogram_bin(to_hsv(p.r, p.g, p.b), o)] += 1.f;
   }
   for (auto& v : hist) v /= static_cast<float>(indices.size());
   return hist;
+}
+
+ColourTable colour_table(const ColourCorrection& c) {
+  ColourTable t{};
+  const double gain[3] = {c.red, 1.0, c.blue};
+  for (std::size_t v = 0; v < 256; ++v) {
+    const double toned = 255.0 * std::pow(static_cast<double>(v) / 255.0, c.gamma);
+    for (std::size_t ch = 0; ch < 3; ++ch)
+      t[ch][v] = static_cast<std::uint8_t>(std::clamp(std::lround(gain[ch] * toned), 0L, 255L));
+  }
+  return t;
+}
+
+void correct_colours(const ColourTable& t, const Indices& indices, Cloud& cloud) {
+  for (int i : indices) {
+    auto& p = cloud[static_cast<std::size_t>(i)];
+    p.r = t[0][p.r], p.g = t[1][p.g], p.b = t[2][p.b];
+  }
 }
 
 double histogram_distance(const std::vector<float>& a, const std::vector<float>& b,

@@ -73,3 +73,40 @@ TEST_CASE("histograms: same colour close, different colours far, shading ignored
   const ColourEstimate none = measure_colour(empty, {});
   CHECK(none.word.empty());
 }
+
+TEST_CASE("colour correction: identity, tone curve and gains, undone by the inverse") {
+  const ColourTable same = colour_table({});
+  for (int v = 0; v < 256; ++v) CHECK(same[0][v] == v);
+
+  // A yellow seen through a linear tone curve (power 2.2) is darker and more orange.
+  sortcell::Cloud cloud = patch(230, 200, 40);
+  const sortcell::Cloud original = cloud;
+  correct_colours(colour_table({2.2, 1.0, 1.0}), all(cloud), cloud);
+  const Hsv before = to_hsv(original[40].r, original[40].g, original[40].b),
+            after = to_hsv(cloud[40].r, cloud[40].g, cloud[40].b);
+  CHECK(after.h < before.h - 5.f);
+  CHECK(after.s > before.s);
+  CHECK(after.v < before.v);
+  correct_colours(colour_table({1.0 / 2.2, 1.0, 1.0}), all(cloud), cloud);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    // Levels lost to rounding in the dark: within a few levels.
+    CHECK(std::abs(cloud[i].r - original[i].r) <= 4);
+    CHECK(std::abs(cloud[i].g - original[i].g) <= 4);
+  }
+
+  // Gains scale red and blue only, and clip at 255.
+  sortcell::Cloud warm = patch(200, 100, 100, 2);
+  correct_colours(colour_table({1.0, 1.5, 0.5}), all(warm), warm);
+  CHECK(warm[1].r == 255);
+  CHECK(warm[1].g == 100);
+  CHECK(warm[1].b == 50);
+  CHECK(ColourCorrection{}.identity());
+  CHECK_FALSE(ColourCorrection{1.0, 1.1, 1.0}.identity());
+
+  // The histogram built bin by bin is the cloud's.
+  std::vector<float> built(histogram_bins(), 0.f);
+  for (const auto& p : original) built[histogram_bin(to_hsv(p.r, p.g, p.b))] += 1.f / 50.f;
+  const auto direct = colour_histogram(original, all(original));
+  REQUIRE(built.size() == direct.size());
+  for (std::size_t b = 0; b < built.size(); ++b) CHECK(built[b] == doctest::Approx(direct[b]));
+}

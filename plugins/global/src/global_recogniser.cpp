@@ -37,6 +37,9 @@ constexpr std::size_t kScreenFreeSpaceSamples = 150;
 // most this share: where a neighbour hides part of a fruit, its silhouette no longer
 // pins the yaw and a wrong one can fit the rest better.
 constexpr double kFineYawsMaxOccluded = 0.05;
+// The colour correction reads at least this many clusters: one fruit's colour cannot be
+// told from a cast on it (a pear under a red lamp looks like a lemon).
+constexpr std::size_t kColourMinClusters = 3;
 // fit_along_axis: elongated points have this many times their second principal variance
 // along the first; the cluster's axis rises at most kMaxAxisTilt (rad); its fit
 // contradicts at most kAxisMaxViolation of free space, and the camera sees at least
@@ -190,10 +193,22 @@ class GlobalRecogniser final : public Recogniser {
         param_double("fallback_max_rmse", 0.003, 0.0, 0.1,
                      "fallback objects whose supporting points lie farther from the model (RMS, "
                      "m) are refused: a fruit fitted into a box, can or disc; 0 = no check"),
+        param_double("fallback_max_free_space", 0.1, 0.0, 1.0,
+                     "fallback objects contradicting a larger fraction of free space once their "
+                     "size is chosen again are refused (a banana laid over a can); 0 = only "
+                     "max_free_space_violation"),
         param_double("fallback_rescale", 0.15, 0.0, 0.5,
                      "the sizes of the fallback's objects (and of the axis fit's) are chosen "
                      "again within this share of their own, in 5 % steps, by the fit and free "
                      "space (the fallback's ICP cannot shrink a model too large); 0 = keep"),
+        param_bool("colour_correction", true,
+                   "per frame, the tone curve and the red and blue gains under which the "
+                   "clusters' colours lie nearest the model library's views, applied before "
+                   "any colour is read (another camera, lamp or renderer)"),
+        param_double("colour_correction_prior", 1.5, 0.0, 100.0,
+                     "what a correction costs against the clusters' view distances, per unit "
+                     "of its logarithms (power, red, blue): a frame without a cast stays as it "
+                     "is"),
         param_bool("axis_fit", true,
                    "a cluster the fallback names nothing in is fitted by the elongated models "
                    "of its colour along its principal axis, however tilted (checked strictly: "
@@ -237,8 +252,11 @@ class GlobalRecogniser final : public Recogniser {
     explain_rounds_ = static_cast<int>(p.get_int("explain_rounds"));
     fallback_max_rmse_ = p.get_double("fallback_max_rmse");
     fallback_min_colour_ = p.get_double("fallback_min_colour");
+    fallback_max_free_space_ = p.get_double("fallback_max_free_space");
     fallback_rescale_ = p.get_double("fallback_rescale");
     axis_fit_ = p.get_bool("axis_fit");
+    colour_correction_ = p.get_bool("colour_correction");
+    colour_prior_ = p.get_double("colour_correction_prior");
     explain_distance_ = p.get_double("explain_distance");
     icp_mode_ = p.get_string("icp");
     icp_.iterations = static_cast<int>(p.get_int("icp_iterations"));
@@ -341,6 +359,14 @@ class GlobalRecogniser final : public Recogniser {
     table.up = plane.coefficients.head<3>();
     table.offset = plane.coefficients[3];
     table.camera = camera;
+    if (colour_correction_ && clusters.size() >= kColourMinClusters) {
+      const pp::ColourCorrection c = colour_correction(*cloud, clusters, table);
+      log().debug("colour correction: power {:.3f}, red x{:.3f}, blue x{:.3f}", c.gamma, c.red,
+                  c.blue);
+      if (!c.identity()) pp::correct_colours(pp::colour_table(c), above, robot_frame_.cloud);
+    }
+    stage("colour");
+
     // Clusters are independent of each other from here on: one thread each names a
     // cluster's parts and fits their poses (a cluster's points stay in its cache).
     struct Part {
@@ -381,6 +407,80 @@ class GlobalRecogniser final : public Recogniser {
   }
 
  private:
+  // The correction under which the clusters look most like fruit of the library: each
+  // cluster's colour histogram (on a sample of its points) is taken again under each
+  // candidate, and the candidate whose clusters lie nearest their nearest views (each
+  // counted at most max_match_distance, so a cluster that is no fruit weighs the same
+  // under every candidate) wins, once it has paid `colour_correction_prior` per unit of
+  // its logarithms: without that price a pile's clusters, which match nothing, moved
+  // uncast frames of the H dev sets to corrections that lost 2-5 % of their fruit.
+  pp::ColourCorrection colour_correction(const Cloud& cloud, const pp::Clusters& clusters,
+                                         const TableFrame& table) const {
+    constexpr std::size_t kSample = 128;
+    struct Seen {
+      Measurement measurement;
+      Cloud sample;
+    };
+    std::vector<Seen> seen;
+    for (const auto& c : clusters) {
+      Seen s;
+      const std::size_t step = std::max<std::size_t>(1, c.size() / kSample);
+      for (std::size_t k = 0; k < c.size(); k += step) s.sample.push_back(cloud[c[k]]);
+      s.measurement = measure(s.sample, table, measure_);  // its sizes, from the sample
+      seen.push_back(std::move(s));
+    }
+    auto cost = [&](const pp::ColourCorrection& correction) {
+      const pp::ColourTable t = pp::colour_table(correction);
+      double total = colour_prior_ *
+                     (std::abs(std::log(correction.gamma)) + std::abs(std::log(correction.red)) +
+                      std::abs(std::log(correction.blue)));
+      Measurement m;
+      for (const Seen& s : seen) {
+        m = s.measurement;
+        std::fill(m.colour.begin(), m.colour.end(), 0.f);
+        for (const auto& p : s.sample)
+          m.colour[pp::histogram_bin(pp::to_hsv(t[0][p.r], t[1][p.g], t[2][p.b]),
+                                     measure_.colour)] += 1.f / static_cast<float>(s.sample.size());
+        const auto near = views_.nearest(m, 1);
+        total += near.empty() ? max_distance_ : std::min(near.front().distance, max_distance_);
+      }
+      return total;
+    };
+    // A pattern search on the logarithms of the power and the gains: each step scores
+    // the six corrections one step up or down one of them and moves to the lowest, or
+    // else halves the step. When the first step finds nothing lower than no correction,
+    // the frame is read as it is; when it does, the powers 0.45 .. 2.2 are scanned first
+    // (a wrong tone curve is the larger error, and a gain can mimic part of it).
+    pp::ColourCorrection best;
+    double best_cost = cost(best);
+    auto try_correction = [&](const pp::ColourCorrection& c) {
+      const double c_cost = cost(c);
+      if (c_cost >= best_cost) return false;
+      best_cost = c_cost, best = c;
+      return true;
+    };
+    bool scanned = false;
+    for (double tone = 0.35, gain = 0.2; gain >= 0.05;) {
+      const pp::ColourCorrection centre = best;
+      bool moved = false;
+      for (int k = 0; k < 6; ++k) {
+        pp::ColourCorrection c = centre;
+        double& value = k < 2 ? c.gamma : k < 4 ? c.red : c.blue;
+        value *= std::exp((k % 2 ? -1.0 : 1.0) * (k < 2 ? tone : gain));
+        moved = try_correction(c) || moved;
+      }
+      if (!moved && centre.identity()) break;
+      if (!scanned) {
+        scanned = true;
+        for (int k = -4; k <= 4; ++k)
+          if (k != 0) try_correction({std::exp(0.2 * k), 1.0, 1.0});
+        continue;
+      }
+      if (!moved) tone /= 2, gain /= 2;
+    }
+    return best;
+  }
+
   // The RANSAC table plane; the cell's table top when none is found (or the one
   // found lies too far from it), so that a lone object still has a floor.
   pp::Plane table_plane(const pp::Positions& points, const Eigen::Vector3d& camera) const {
@@ -511,7 +611,11 @@ class GlobalRecogniser final : public Recogniser {
     auto unknown = [&] { return describe_unknown(cloud, c, table); };
     SceneObject o;
     o.colour = pp::measure_colour(cloud, c.indices).word;
-    if (!c.match.view || c.match.distance > max_distance_) return unknown();
+    if (!c.match.view || c.match.distance > max_distance_) {
+      log().debug("cluster of {} points {} matches no view (distance {:.3f})", c.indices.size(),
+                  o.colour, c.match.distance);
+      return unknown();
+    }
     const View& v = *c.match.view;
     o.extra["flatness"] = std::to_string(m.flatness);
     if (too_flat(v.model, m.flatness)) {
@@ -829,6 +933,11 @@ class GlobalRecogniser final : public Recogniser {
           violation = resized->fit.violated;
         }
       }
+      if (fallback_max_free_space_ > 0 && violation > fallback_max_free_space_) {
+        log().debug("fallback's {} refused: free-space violation {:.3f} at its size",
+                    views_.model(model).id, violation);
+        continue;
+      }
       SceneObject o = sortcell::localfeatures::to_scene_object(sized, views_.model(model));
       o.extra["free_space_violation"] = std::to_string(violation);
       o.extra["flatness"] = std::to_string(flat);
@@ -849,6 +958,7 @@ class GlobalRecogniser final : public Recogniser {
   // is one unknown object.
   std::vector<SceneObject> explain(const Cloud& cloud, const Candidate& c, const TableFrame& table,
                                    const Frame& frame, int round) const {
+    log().debug("fallback on a cluster of {} points (round {})", c.indices.size(), round);
     std::vector<Placement> placed;
     std::vector<SceneObject> objects = recognise_locally(cloud, c, table, frame, placed);
     if (objects.empty()) {
@@ -1286,8 +1396,11 @@ class GlobalRecogniser final : public Recogniser {
   int explain_rounds_ = 1;
   double fallback_max_rmse_ = 0.003;
   double fallback_min_colour_ = 0.6;
+  double fallback_max_free_space_ = 0.1;
   double fallback_rescale_ = 0.15;
   bool axis_fit_ = true;
+  bool colour_correction_ = true;
+  double colour_prior_ = 1.5;
   std::vector<Axis> model_axes_;  // each model cloud's principal axis (fit_along_axis)
   double min_flatness_ratio_ = 0.75;
   double explain_distance_ = 0.01;

@@ -25,7 +25,7 @@ add_test(NAME global_icp_test COMMAND global_icp_test)
 
 sortcell_add_contract_test(global_fruit_test PLUGIN sortcell_plugin_global
   SOURCES test_fruit.cpp
-  LIBRARIES sortcell::render)
+  LIBRARIES sortcell::render sortcell::perception)
 target_compile_definitions(global_fruit_test PRIVATE
   SORTCELL_CONFIGS="${CMAKE_SOURCE_DIR}/configs")
 sortcell_target_defaults(global_fruit_test)

@@ -3,6 +3,7 @@
 // colour; brightness, which shading changes, only separates the achromatic bins.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -63,6 +64,24 @@ struct ColourHistogramOptions {
 };
 std::vector<float> colour_histogram(const Cloud& cloud, const Indices& indices,
                                     const ColourHistogramOptions& options = {});
+// The histogram's length, and the bin of one colour (to build a histogram of colours
+// that are not a cloud's).
+std::size_t histogram_bins(const ColourHistogramOptions& options = {});
+std::size_t histogram_bin(const Hsv& colour, const ColourHistogramOptions& options = {});
+
+// A colour correction: a power on each channel's value (0..1, the tone curve), then
+// gains of red and blue against green. Another camera or renderer differs in both: a
+// lamp or a white balance casts every colour, and an image written linear instead of
+// sRGB-encoded has another tone curve. Brightness alone changes neither hue nor
+// saturation, so green keeps its gain of 1.
+struct ColourCorrection {
+  double gamma = 1.0, red = 1.0, blue = 1.0;
+  bool identity() const { return gamma == 1.0 && red == 1.0 && blue == 1.0; }
+};
+// The corrected level of each of the 256 levels, per channel (red, green, blue).
+using ColourTable = std::array<std::array<std::uint8_t, 256>, 3>;
+ColourTable colour_table(const ColourCorrection& correction);
+void correct_colours(const ColourTable& table, const Indices& indices, Cloud& cloud);
 
 // Distance between two normalised histograms: 1 - Bhattacharyya coefficient, 0..1.
 // Hue bins are smoothed with their neighbours first, so a small hue shift costs little.
