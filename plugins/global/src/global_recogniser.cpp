@@ -413,7 +413,7 @@ class GlobalRecogniser final : public Recogniser {
   // counted at most max_match_distance, so a cluster that is no fruit weighs the same
   // under every candidate) wins, once it has paid `colour_correction_prior` per unit of
   // its logarithms: without that price a pile's clusters, which match nothing, moved
-  // uncast frames of the H dev sets to corrections that lost 2-5 % of their fruit.
+  // uncast frames of the H dev sets to corrections that lost up to 5 % of their fruit.
   pp::ColourCorrection colour_correction(const Cloud& cloud, const pp::Clusters& clusters,
                                          const TableFrame& table) const {
     constexpr std::size_t kSample = 128;
