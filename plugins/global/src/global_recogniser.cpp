@@ -361,8 +361,10 @@ class GlobalRecogniser final : public Recogniser {
     table.camera = camera;
     if (colour_correction_ && clusters.size() >= kColourMinClusters) {
       const pp::ColourCorrection c = colour_correction(*cloud, clusters, table);
-      log().debug("colour correction: power {:.3f}, red x{:.3f}, blue x{:.3f}", c.gamma, c.red,
-                  c.blue);
+      // Said at info: a camera corrected frame after frame wants its white balance set.
+      log().log(c.identity() ? spdlog::level::debug : spdlog::level::info,
+                "colour correction: power {:.3f}, red x{:.3f}, blue x{:.3f}", c.gamma, c.red,
+                c.blue);
       if (!c.identity()) pp::correct_colours(pp::colour_table(c), above, robot_frame_.cloud);
     }
     stage("colour");
