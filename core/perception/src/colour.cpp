@@ -114,18 +114,21 @@ ColourEstimate measure_colour(const Cloud& cloud, const Indices& indices,
 }
 
 std::size_t histogram_bins(const ColourHistogramOptions& o) {
-  return static_cast<std::size_t>(o.hue_bins * o.sat_bins + o.grey_bins);
+  const int bins = o.hue_bins * o.sat_bins + o.grey_bins;
+  return static_cast<std::size_t>(bins);
 }
 
 std::size_t histogram_bin(const Hsv& c, const ColourHistogramOptions& o) {
   const int chromatic = o.hue_bins * o.sat_bins;
-  if (c.s < o.grey_saturation || c.v < o.black_value)
-    return static_cast<std::size_t>(chromatic +
-                                    std::min(o.grey_bins - 1, static_cast<int>(c.v * o.grey_bins)));
+  if (c.s < o.grey_saturation || c.v < o.black_value) {
+    const int grey = chromatic + std::min(o.grey_bins - 1, static_cast<int>(c.v * o.grey_bins));
+    return static_cast<std::size_t>(grey);
+  }
   const int hb = std::min(o.hue_bins - 1, static_cast<int>(c.h / 360.f * o.hue_bins));
   const float s = (c.s - o.grey_saturation) / (1.f - o.grey_saturation);
   const int sb = std::min(o.sat_bins - 1, static_cast<int>(s * o.sat_bins));
-  return static_cast<std::size_t>(sb * o.hue_bins + hb);
+  const int bin = sb * o.hue_bins + hb;
+  return static_cast<std::size_t>(bin);
 }
 
 std::vector<float> colour_histogram(const Cloud& cloud, const Indices& indices,
