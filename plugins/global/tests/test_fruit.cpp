@@ -21,35 +21,48 @@
 #include "sortcell/render/scene.hpp"
 
 namespace fs = std::filesystem;
+using namespace sortcell;
+using namespace sortcell::conformance;
 
-TEST_CASE("a pear seen end-on is placed by the search from finer yaws") {
-  using namespace sortcell;
-  using namespace sortcell::conformance;
+namespace {
+// Scene `seed` of dataset `set`, as `sortcell synth --dataset SET --seed SEED` renders it.
+render::SyntheticScene rendered(const std::string& set, std::uint64_t seed) {
   auto catalogue = render::ModelCatalogue::open_default();
   REQUIRE_MESSAGE(catalogue.ok(), (catalogue.ok() ? "" : catalogue.message()));
-  constexpr std::uint64_t kSeed = 7030;
-  auto spec = render::dataset_spec("A", kSeed, **catalogue);
+  auto spec = render::dataset_spec(set, seed, **catalogue);
   REQUIRE(spec.ok());
-  auto scene = render::synthesise(*spec, render::default_cell(), kSeed, **catalogue,
-                                  render::dataset_placement("A"), {});
+  auto scene = render::synthesise(*spec, render::default_cell(), seed, **catalogue,
+                                  render::dataset_placement(set), {});
   REQUIRE(scene.ok());
-  REQUIRE(scene->truth.objects.size() >= 1);
-  const SceneObject& pear = scene->truth.objects.front();
-  REQUIRE(pear.name == "pear");
-  Frame frame;
-  frame.cloud = scene->cloud;
-  frame.camera = scene->camera;
-  frame.origin = "dataset A, seed 7030";
+  return std::move(*scene);
+}
 
+// The named objects of the recogniser on the project's fruit library, with `extra`
+// parameters (", name: value ...") added.
+std::vector<SceneObject> recognised(const Frame& frame, const std::string& extra) {
   auto lib = open_library(SORTCELL_TEST_PLUGIN);
   TestEnvironment env;
   const std::string params = "{models: '" + (fs::path(SORTCELL_CONFIGS) / "models/fruit").string() +
-                             "', descriptor: none, icp: all";
+                             "', descriptor: none, icp: all" + extra + "}";
+  auto recogniser = configured<Recogniser>(*lib, env, params);
+  auto result = recogniser->recognise(frame);
+  REQUIRE(result.ok());
+  return named(*result);
+}
+}  // namespace
+
+TEST_CASE("a pear seen end-on is placed by the search from finer yaws") {
+  const render::SyntheticScene scene = rendered("A", 7030);
+  REQUIRE(scene.truth.objects.size() >= 1);
+  const SceneObject& pear = scene.truth.objects.front();
+  REQUIRE(pear.name == "pear");
+  Frame frame;
+  frame.cloud = scene.cloud;
+  frame.camera = scene.camera;
+  frame.origin = "dataset A, seed 7030";
+
   auto error = [&](const std::string& extra) {
-    auto recogniser = configured<Recogniser>(*lib, env, params + extra + "}");
-    auto result = recogniser->recognise(frame);
-    REQUIRE(result.ok());
-    const auto objects = named(*result);
+    const auto objects = recognised(frame, extra);
     REQUIRE(objects.size() == 1);
     CHECK(objects[0].name == "pear");
     return (objects[0].pose.translation() - pear.pose.translation()).norm();
@@ -61,41 +74,26 @@ TEST_CASE("a pear seen end-on is placed by the search from finer yaws") {
 }
 
 TEST_CASE("fruit seen through another tone curve are named after the colour correction") {
-  using namespace sortcell;
-  using namespace sortcell::conformance;
-  auto catalogue = render::ModelCatalogue::open_default();
-  REQUIRE_MESSAGE(catalogue.ok(), (catalogue.ok() ? "" : catalogue.message()));
-  constexpr std::uint64_t kSeed = 7000;
-  auto spec = render::dataset_spec("D", kSeed, **catalogue);
-  REQUIRE(spec.ok());
-  auto scene = render::synthesise(*spec, render::default_cell(), kSeed, **catalogue,
-                                  render::dataset_placement("D"), {});
-  REQUIRE(scene.ok());
+  const render::SyntheticScene scene = rendered("D", 7000);
   std::vector<SceneObject> fruit;
-  for (const SceneObject& t : scene->truth.objects)
+  for (const SceneObject& t : scene.truth.objects)
     if (t.category == "fruit") fruit.push_back(t);
   REQUIRE(fruit.size() == 7);
-  auto linear = std::make_shared<Cloud>(*scene->cloud);
+  auto linear = std::make_shared<Cloud>(*scene.cloud);
   perception::Indices all(linear->size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
   perception::correct_colours(perception::colour_table({2.2, 1.0, 1.0}), all, *linear);
   Frame frame;
   frame.cloud = linear;
-  frame.camera = scene->camera;
+  frame.camera = scene.camera;
   frame.origin = "dataset D, seed 7000, tone curve 2.2";
 
-  auto lib = open_library(SORTCELL_TEST_PLUGIN);
-  TestEnvironment env;
-  const std::string params = "{models: '" + (fs::path(SORTCELL_CONFIGS) / "models/fruit").string() +
-                             "', descriptor: none, icp: all";
   // Truth fruit with an object of their name within 2 cm.
   auto named_right = [&](const std::string& extra) {
-    auto recogniser = configured<Recogniser>(*lib, env, params + extra + "}");
-    auto result = recogniser->recognise(frame);
-    REQUIRE(result.ok());
+    const auto objects = recognised(frame, extra);
     int right = 0;
     for (const SceneObject& t : fruit)
-      for (const SceneObject& o : named(*result))
+      for (const SceneObject& o : objects)
         if (o.name == t.name && (o.pose.translation() - t.pose.translation()).norm() < 0.02) {
           ++right;
           break;
