@@ -48,6 +48,9 @@ constexpr double kMinElongation = 4.0;
 constexpr double kMaxAxisTilt = 0.7;
 constexpr double kAxisMaxViolation = 0.02;
 constexpr double kAxisMinCoverage = 0.5;
+// A views' fit shrunk for its overhang (`max_overhang`) keeps the smaller size when its
+// residual is at most this many times the old one.
+constexpr double kShrunkRmsTolerance = 1.1;
 
 double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
@@ -164,6 +167,9 @@ class GlobalRecogniser final : public Recogniser {
                      "it (m)"),
         param_double("free_space_margin", 0.005, 0.0, 0.05,
                      "image neighbourhood (m at the point's depth) that must all see farther"),
+        param_double("max_overhang", 0.08, 0.0, 1.0,
+                     "a fit whose surface turned to the camera is seen past on more than this "
+                     "share is shrunk, in 5 % steps, until it is not; 0 = keep its size"),
         param_double("min_flatness_ratio", 0.75, 0.0, 1.0,
                      "objects whose points lie flatter than this share of their model's flattest "
                      "view are unknown (a disc or box face fitted by a fruit's cap); 0 = no check"),
@@ -274,6 +280,7 @@ class GlobalRecogniser final : public Recogniser {
     rest_max_tilt_deg_ = p.get_double("rest_max_tilt_deg");
     rest_rms_tolerance_ = p.get_double("rest_rms_tolerance");
     max_free_space_violation_ = p.get_double("max_free_space_violation");
+    max_overhang_ = p.get_double("max_overhang");
     min_flatness_ratio_ = p.get_double("min_flatness_ratio");
     auto kind = parse_descriptor(p.get_string("descriptor"));
     if (!kind) return kind.error();
@@ -645,7 +652,7 @@ class GlobalRecogniser final : public Recogniser {
     for (auto [measured, viewed] : {std::pair{m.height, vm.height}, std::pair{m.major, vm.major},
                                     std::pair{m.minor, vm.minor}})
       if (measured > 0 && viewed > 0) log_ratio += std::log(measured / viewed), ++n;
-    const double s = std::clamp(n ? std::exp(log_ratio / n) : v.scale, min_scale_, max_scale_);
+    double s = std::clamp(n ? std::exp(log_ratio / n) : v.scale, min_scale_, max_scale_);
 
     const Eigen::Vector3d f(m.centroid.x() + s * v.centre_offset.x(),
                             m.centroid.y() + s * v.centre_offset.y(), s * v.centre_offset.z());
@@ -702,6 +709,20 @@ class GlobalRecogniser final : public Recogniser {
         if (passes(all) && all.cost < best.cost) best = all;
       }
       if (passes(best)) rest_on_table(cloud, c.indices, frame, table, v.model, s, best);
+      // A fit the camera sees past is too large (a cluster that takes in a neighbour's
+      // points measures large): it is shrunk until the camera does not see past it, and
+      // kept when it explains the points about as well.
+      if (passes(best) && max_overhang_ > 0) {
+        const double overhang = seen_surface(frame, v.model, best.pose, s).overhang;
+        if (overhang > max_overhang_)
+          if (const auto resized = shrunk(cloud, c.indices, frame, table, v.model, best.pose, s);
+              resized && resized->fit.rms <= kShrunkRmsTolerance * best.rms) {
+            log().debug("overhang {:.3f}: {} resized from {:.3f} to {:.3f}", overhang, model.id, s,
+                        resized->scale);
+            best = resized->fit, s = resized->scale;
+            rest_on_table(cloud, c.indices, frame, table, v.model, s, best);
+          }
+      }
       o.extra["icp_inliers"] = std::to_string(best.inliers);
       o.extra["icp_rms"] = std::to_string(best.rms);
     } else {
@@ -814,7 +835,7 @@ class GlobalRecogniser final : public Recogniser {
       if (const auto resized =
               rescaled(cloud, c.indices, frame, table, best->model, f.pose, best->s))
         f = resized->fit, best->s = resized->scale;
-    const double covered = coverage(frame, best->model, f.pose, best->s);
+    const double covered = seen_surface(frame, best->model, f.pose, best->s).covered;
     log().debug(
         "cluster of {} points fitted along its axis by {}: inliers {:.3f}, rms {:.4f}, "
         "violation {:.3f}, coverage {:.3f}",
@@ -1168,6 +1189,30 @@ class GlobalRecogniser final : public Recogniser {
     return Resized{f, best_scale};
   }
 
+  // A fit the camera sees past is too large: the largest size below s, in 5 % steps to
+  // `fallback_rescale` below it (the box centre kept), at which the screened fit is seen
+  // past on at most `max_overhang`; that fit refined, when it passes.
+  std::optional<Resized> shrunk(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
+                                const TableFrame& table, int model, const Eigen::Isometry3d& fitted,
+                                double s) const {
+    const Eigen::Vector3d box_centre = views_.model(model).box_centre;
+    const Eigen::Vector3d centre = fitted * (s * box_centre);
+    constexpr double kStep = 0.05;
+    const int steps = static_cast<int>(std::lround(fallback_rescale_ / kStep));
+    for (int k = 1; k <= steps; ++k) {
+      const double scale = s * (1 - k * kStep);
+      if (scale < min_scale_) break;
+      Eigen::Isometry3d start = fitted, pose;
+      start.translation() = centre - start.linear() * (scale * box_centre);
+      screened_cost(cloud, indices, frame, table, model, start, scale, pose);
+      if (seen_surface(frame, model, pose, scale).overhang > max_overhang_) continue;
+      const Fit f = fit(cloud, indices, frame, table, model, pose, scale);
+      if (!passes(f)) return std::nullopt;
+      return Resized{f, scale};
+    }
+    return std::nullopt;
+  }
+
   // Points flatter than `min_flatness_ratio` times the model's flattest view are not
   // that model: a disc or a box face that a round model's cap fits.
   bool too_flat(int model, double flatness) const {
@@ -1292,29 +1337,64 @@ class GlobalRecogniser final : public Recogniser {
     return border ? static_cast<double>(nearer) / border : 0.0;
   }
 
-  // The share of the fitted model's surface turned to the camera (its points nearest the
-  // camera in their pixel) that the frame sees where the model puts it (within the
-  // free-space tolerance); 0 without the image grid.
-  double coverage(const Frame& frame, int model, const Eigen::Isometry3d& pose, double s) const {
-    if (!has_image_grid(frame)) return 0.0;
+  // The fitted model's surface turned to the camera (its points nearest the camera in
+  // their pixel, where the frame has a return): the shares the frame sees where the
+  // model puts it (within the free-space tolerance) and past it (farther than that),
+  // 0 without the image grid.
+  struct Surface {
+    double covered = 0, overhang = 0;
+  };
+  Surface seen_surface(const Frame& frame, int model, const Eigen::Isometry3d& pose,
+                       double s) const {
+    if (!has_image_grid(frame)) return {};
     const Cloud& image = *frame.cloud;
     const Eigen::Isometry3d to_camera = frame.camera.T_robot_camera.inverse() * pose;
-    std::unordered_map<long, double> nearest;  // pixel -> depth of the model's nearest point
-    for (const auto& p : *views_.model(model).cloud) {
-      const auto pixel = pixel_of(frame, to_camera * (s * p.getVector3fMap().cast<double>()), 0);
-      if (!pixel) continue;
-      const auto [it, fresh] =
-          nearest.emplace(static_cast<long>(pixel->v) * image.width + pixel->u, pixel->depth);
-      if (!fresh) it->second = std::min(it->second, pixel->depth);
+    const int w = static_cast<int>(image.width), h = static_cast<int>(image.height);
+    std::vector<Pixel> pixels;
+    int u0 = w, u1 = -1, v0 = h, v1 = -1;
+    for (const auto& p : *views_.model(model).cloud)
+      if (const auto pixel =
+              pixel_of(frame, to_camera * (s * p.getVector3fMap().cast<double>()), 0)) {
+        pixels.push_back(*pixel);
+        u0 = std::min(u0, pixel->u), u1 = std::max(u1, pixel->u);
+        v0 = std::min(v0, pixel->v), v1 = std::max(v1, pixel->v);
+      }
+    // The depth of the model's nearest point in each pixel of its bounding box.
+    const int bw = u1 - u0 + 1;
+    std::vector<double> nearest(pixels.empty() ? 0 : static_cast<std::size_t>(bw * (v1 - v0 + 1)),
+                                std::numeric_limits<double>::infinity());
+    for (const Pixel& p : pixels) {
+      double& d = nearest[static_cast<std::size_t>((p.v - v0) * bw + (p.u - u0))];
+      d = std::min(d, p.depth);
     }
-    int turned = 0, seen = 0;
-    for (const auto& [pixel, depth] : nearest) {
+    // Seen past only where the 8 pixels around see past too: the silhouette's rim
+    // pixels, which a pose a pixel off puts on either side, do not count.
+    auto seen_past_around = [&](long pixel, double depth) {
+      const int u = static_cast<int>(pixel % w), v = static_cast<int>(pixel / w);
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du) {
+          if (u + du < 0 || u + du >= w || v + dv < 0 || v + dv >= h) continue;
+          const float z = image.at(u + du, v + dv).z;
+          if (std::isfinite(z) && z <= depth + free_space_tolerance_) return false;
+        }
+      return true;
+    };
+    int turned = 0, seen = 0, past = 0;
+    for (std::size_t i = 0; i < nearest.size(); ++i) {
+      const double depth = nearest[i];
+      if (!std::isfinite(depth)) continue;
+      const long pixel =
+          static_cast<long>(v0 + static_cast<int>(i) / bw) * w + u0 + static_cast<int>(i) % bw;
       const float z = image[static_cast<std::size_t>(pixel)].z;
       if (!std::isfinite(z)) continue;
       ++turned;
-      if (std::abs(z - depth) <= free_space_tolerance_) ++seen;
+      if (std::abs(z - depth) <= free_space_tolerance_)
+        ++seen;
+      else if (z > depth && seen_past_around(pixel, depth))
+        ++past;
     }
-    return turned ? static_cast<double>(seen) / turned : 0.0;
+    if (!turned) return {};
+    return {static_cast<double>(seen) / turned, static_cast<double>(past) / turned};
   }
 
   // An object on a table rests as it was modelled, its z up; a model reconstructed
@@ -1386,6 +1466,7 @@ class GlobalRecogniser final : public Recogniser {
   double rms_bound_ = 0.0027;  // icp_max_rms_ grown by this frame's noise (set per frame)
   double free_space_tolerance_ = 0.01, free_space_margin_ = 0.005;
   double max_free_space_violation_ = 0.15;
+  double max_overhang_ = 0.08;
   double rest_max_tilt_deg_ = 30, rest_rms_tolerance_ = 0.5;
   std::size_t icp_points_ = 200;
   int screen_iterations_ = 4;

@@ -9,6 +9,11 @@
 // Seven fruit of dataset D (seed 7000) written through a linear tone curve, as a
 // renderer or camera that does not encode sRGB would: the colour correction must name
 // them all.
+//
+// A banana of the hard set H (seed 6012), 0.91 of the model's size, touching two fruit:
+// its cluster measures 1.1 times the model, and the fit at that size overhangs the
+// table at its tip. Shrunk until the camera no longer sees past it, it must be placed
+// within 12 mm.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
@@ -104,4 +109,30 @@ TEST_CASE("fruit seen through another tone curve are named after the colour corr
   const int as_seen = named_right(", colour_correction: false");
   CHECK(corrected == 7);
   CHECK(as_seen < corrected);  // the test has teeth: uncorrected, fruit are lost
+}
+
+TEST_CASE("a fit the camera sees past is shrunk: a banana touching its neighbours") {
+  const render::SyntheticScene scene = rendered("H", 6012);
+  const Eigen::Vector3d near(0.74, -0.18, 0.02);  // where this banana lies
+  const SceneObject* banana = nullptr;
+  for (const SceneObject& t : scene.truth.objects)
+    if (t.name == "banana" && (t.pose.translation() - near).norm() < 0.02) banana = &t;
+  REQUIRE(banana != nullptr);
+  Frame frame;
+  frame.cloud = scene.cloud;
+  frame.camera = scene.camera;
+  frame.origin = "dataset H, seed 6012";
+
+  // The position error of the banana named nearest the truth (m).
+  auto error = [&](const std::string& extra) {
+    double best = 1.0;
+    for (const SceneObject& o : recognised(frame, extra))
+      if (o.name == "banana")
+        best = std::min(best, (o.pose.translation() - banana->pose.translation()).norm());
+    return best;
+  };
+  const double shrunk = error("");
+  const double kept = error(", max_overhang: 0");
+  CHECK(shrunk < 0.012);
+  CHECK(kept > 0.015);  // the test has teeth: at the cluster's size it is 18 mm off
 }
