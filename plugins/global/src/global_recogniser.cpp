@@ -51,6 +51,8 @@ constexpr double kAxisMinCoverage = 0.5;
 // A views' fit shrunk for its overhang (`max_overhang`) keeps the smaller size when its
 // residual is at most this many times the old one.
 constexpr double kShrunkRmsTolerance = 1.1;
+// Sizes are chosen again in steps of this share of the fit's.
+constexpr double kSizeStep = 0.05;
 
 double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
@@ -1152,6 +1154,15 @@ class GlobalRecogniser final : public Recogniser {
     return f;
   }
 
+  // The pose of `model` fitted at scale s, at `scale` instead with its box centre kept.
+  Eigen::Isometry3d at_scale(int model, const Eigen::Isometry3d& fitted, double s,
+                             double scale) const {
+    const Eigen::Vector3d box_centre = views_.model(model).box_centre;
+    Eigen::Isometry3d pose = fitted;
+    pose.translation() = fitted * (s * box_centre) - fitted.linear() * (scale * box_centre);
+    return pose;
+  }
+
   // A fit's size from free space: a model too large overhangs where the camera sees
   // past it, one too small leaves the ends of its points unexplained. Sizes within
   // `fallback_rescale` of s in steps of 5 % (the box centre kept) are screened like the
@@ -1164,20 +1175,13 @@ class GlobalRecogniser final : public Recogniser {
                                   const Frame& frame, const TableFrame& table, int model,
                                   const Eigen::Isometry3d& fitted, double s) const {
     if (static_cast<int>(indices.size()) < cluster_.min_size) return std::nullopt;
-    const Eigen::Vector3d box_centre = views_.model(model).box_centre;
-    const Eigen::Vector3d centre = fitted * (s * box_centre);
-    auto sized_cost = [&](double scale, Eigen::Isometry3d& pose) {
-      Eigen::Isometry3d start = fitted;
-      start.translation() = centre - start.linear() * (scale * box_centre);
-      return screened_cost(cloud, indices, frame, table, model, start, scale, pose);
-    };
-    constexpr double kStep = 0.05;
-    const int steps = static_cast<int>(std::lround(fallback_rescale_ / kStep));
+    const int steps = static_cast<int>(std::lround(fallback_rescale_ / kSizeStep));
     double best_cost = std::numeric_limits<double>::infinity(), best_scale = s;
     Eigen::Isometry3d best_screened, pose;
     for (int k = -steps; k <= steps; ++k) {
-      const double scale = std::clamp(s * (1 + k * kStep), min_scale_, max_scale_);
-      const double cost = sized_cost(scale, pose);
+      const double scale = std::clamp(s * (1 + k * kSizeStep), min_scale_, max_scale_);
+      const double cost = screened_cost(cloud, indices, frame, table, model,
+                                        at_scale(model, fitted, s, scale), scale, pose);
       if (cost < best_cost) best_cost = cost, best_scale = scale, best_screened = pose;
     }
     if (best_scale == s) return std::nullopt;
@@ -1195,16 +1199,13 @@ class GlobalRecogniser final : public Recogniser {
   std::optional<Resized> shrunk(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
                                 const TableFrame& table, int model, const Eigen::Isometry3d& fitted,
                                 double s) const {
-    const Eigen::Vector3d box_centre = views_.model(model).box_centre;
-    const Eigen::Vector3d centre = fitted * (s * box_centre);
-    constexpr double kStep = 0.05;
-    const int steps = static_cast<int>(std::lround(fallback_rescale_ / kStep));
+    const int steps = static_cast<int>(std::lround(fallback_rescale_ / kSizeStep));
     for (int k = 1; k <= steps; ++k) {
-      const double scale = s * (1 - k * kStep);
+      const double scale = s * (1 - k * kSizeStep);
       if (scale < min_scale_) break;
-      Eigen::Isometry3d start = fitted, pose;
-      start.translation() = centre - start.linear() * (scale * box_centre);
-      screened_cost(cloud, indices, frame, table, model, start, scale, pose);
+      Eigen::Isometry3d pose;
+      screened_cost(cloud, indices, frame, table, model, at_scale(model, fitted, s, scale), scale,
+                    pose);
       if (seen_surface(frame, model, pose, scale).overhang > max_overhang_) continue;
       const Fit f = fit(cloud, indices, frame, table, model, pose, scale);
       if (!passes(f)) return std::nullopt;
