@@ -1262,8 +1262,10 @@ class GlobalRecogniser final : public Recogniser {
                                        double margin) {
     if (!(q.z() > 0)) return std::nullopt;
     const auto& k = frame.camera.intrinsics;
-    const long u = std::lround(k.fx * q.x() / q.z() + k.cx);
-    const long v = std::lround(k.fy * q.y() / q.z() + k.cy);
+    // floor(x + 0.5): lround's answer wherever the pixel can be in the image, without
+    // its library call (this runs for every point of every fitted model).
+    const auto u = static_cast<long>(std::floor(k.fx * q.x() / q.z() + k.cx + 0.5));
+    const auto v = static_cast<long>(std::floor(k.fy * q.y() / q.z() + k.cy + 0.5));
     const int r = static_cast<int>(std::ceil(k.fx * margin / q.z()));
     if (u - r < 0 || v - r < 0 || u + r >= k.width || v + r >= k.height) return std::nullopt;
     return Pixel{static_cast<int>(u), static_cast<int>(v), r, q.z()};
