@@ -700,17 +700,13 @@ class GlobalRecogniser final : public Recogniser {
       };
       add_resting(4);
       best = best_start(cloud, c.indices, frame, table, v.model, s, starts, true);
-      // A fit that passes but still contradicts some free space, or that the camera sees
-      // past, may be a pear seen end-on, whose visible cap spreads along no direction:
-      // every start and the resting model at finer yaws are refined, and the lowest cost
-      // wins, the overhang counted like free space. (A fit that fails is left to the
-      // fallback: finer yaws found wrong poses that passed.)
-      const Eigen::Isometry3d first_pose = best.pose;
-      const double seen_past = passes(best) ? overhang_of(frame, v.model, best.pose, s) : 0.0;
-      if (passes(best) && (best.violated > clean_violation_ || seen_past > max_overhang_) &&
+      // A fit that passes but still contradicts some free space may be a pear seen
+      // end-on, whose visible cap spreads along no direction: every start and the
+      // resting model at finer yaws are refined, and the lowest cost wins. (A fit that
+      // fails is left to the fallback: finer yaws found wrong poses that passed.)
+      if (passes(best) && best.violated > clean_violation_ &&
           occluded_share(frame, c.indices) <= kFineYawsMaxOccluded) {
         add_resting(fine_yaws_);
-        best.cost += icp_.max_distance * seen_past;
         const Fit all = best_start(cloud, c.indices, frame, table, v.model, s, starts, false);
         if (passes(all) && all.cost < best.cost) best = all;
       }
@@ -718,10 +714,8 @@ class GlobalRecogniser final : public Recogniser {
       // A fit the camera sees past is too large (a cluster that takes in a neighbour's
       // points measures large): it is shrunk until the camera does not see past it, and
       // kept when it explains the points about as well.
-      if (passes(best)) {
-        const double overhang = best.pose.matrix() == first_pose.matrix()
-                                    ? seen_past
-                                    : overhang_of(frame, v.model, best.pose, s);
+      if (passes(best) && max_overhang_ > 0) {
+        const double overhang = seen_surface(frame, v.model, best.pose, s).overhang;
         if (overhang > max_overhang_)
           if (const auto resized = shrunk(cloud, c.indices, frame, table, v.model, best.pose, s);
               resized && resized->fit.rms <= kShrunkRmsTolerance * best.rms) {
@@ -1101,8 +1095,7 @@ class GlobalRecogniser final : public Recogniser {
   // outlier (a banana the wrong way round can fit its visible points about as well, but
   // puts matter where the camera sees the table). With `first`, the first fit that passes
   // the checks wins (the short screening fit can rank a wrong way round first); else
-  // every start is refined and the passing fit of lowest cost wins, its overhang
-  // (`max_overhang`) counted like free space. When all fail, the
+  // every start is refined and the passing fit of lowest cost wins. When all fail, the
   // best-screened one's failure is returned. `starts` is not empty.
   Fit best_start(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
                  const TableFrame& table, int model, double s,
@@ -1121,8 +1114,7 @@ class GlobalRecogniser final : public Recogniser {
                      [](const auto& a, const auto& b) { return a.first < b.first; });
     Fit best;
     for (std::size_t k = 0; k < ranked.size(); ++k) {
-      Fit f = fit(cloud, indices, frame, table, model, ranked[k].second, s);
-      if (!first) f.cost += icp_.max_distance * overhang_of(frame, model, f.pose, s);
+      const Fit f = fit(cloud, indices, frame, table, model, ranked[k].second, s);
       log().debug(
           "start {} of {} (screened {:.4f}): inliers {:.3f}, free-space violation {:.3f}, "
           "cost {:.4f}",
@@ -1160,12 +1152,6 @@ class GlobalRecogniser final : public Recogniser {
     f.violated = free_space_violation(frame, table, model, f.pose, s);
     f.cost = s * r.cost + icp_.max_distance * f.violated;
     return f;
-  }
-
-  // The share of the fit's surface turned to the camera that the camera sees past; 0
-  // with `max_overhang` 0 (not read).
-  double overhang_of(const Frame& frame, int model, const Eigen::Isometry3d& pose, double s) const {
-    return max_overhang_ > 0 ? seen_surface(frame, model, pose, s).overhang : 0.0;
   }
 
   // The pose of `model` fitted at scale s, at `scale` instead with its box centre kept.
@@ -1220,7 +1206,7 @@ class GlobalRecogniser final : public Recogniser {
       Eigen::Isometry3d pose;
       screened_cost(cloud, indices, frame, table, model, at_scale(model, fitted, s, scale), scale,
                     pose);
-      if (overhang_of(frame, model, pose, scale) > max_overhang_) continue;
+      if (seen_surface(frame, model, pose, scale).overhang > max_overhang_) continue;
       const Fit f = fit(cloud, indices, frame, table, model, pose, scale);
       if (!passes(f)) return std::nullopt;
       return Resized{f, scale};
