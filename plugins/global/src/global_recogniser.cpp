@@ -11,7 +11,6 @@
 #include <cmath>
 #include <optional>
 #include <thread>
-#include <unordered_map>
 #include <unordered_set>
 
 #include "features.hpp"
