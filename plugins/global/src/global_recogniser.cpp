@@ -1102,8 +1102,7 @@ class GlobalRecogniser final : public Recogniser {
     std::vector<std::pair<double, Eigen::Isometry3d>> ranked;  // screened cost, pose
     for (const auto& start : starts) {
       IcpResult r;
-      const Eigen::Isometry3d screened =
-          refine_pose(cloud, indices, model, start, s, icp_points_ / 2, screen_iterations_, r);
+      const Eigen::Isometry3d screened = screen(cloud, indices, model, start, s, r);
       ranked.emplace_back(
           r.cost + icp_.max_distance * free_space_violation(frame, table, model, screened, s,
                                                             kScreenFreeSpaceSamples),
@@ -1124,6 +1123,12 @@ class GlobalRecogniser final : public Recogniser {
     return best;
   }
 
+  // The short screening ICP: `icp_screen_iterations` on half of `icp_points`.
+  Eigen::Isometry3d screen(const Cloud& cloud, const pp::Indices& indices, int model,
+                           const Eigen::Isometry3d& start, double s, IcpResult& r) const {
+    return refine_pose(cloud, indices, model, start, s, icp_points_ / 2, screen_iterations_, r);
+  }
+
   // A start screened: the short ICP on half the points from `start` (its end in
   // `screened`), then its cost (m): the truncated mean distance plus `icp_max_distance`
   // per contradicted share of free space, read on few model points.
@@ -1131,7 +1136,7 @@ class GlobalRecogniser final : public Recogniser {
                        const TableFrame& table, int model, const Eigen::Isometry3d& start, double s,
                        Eigen::Isometry3d& screened) const {
     IcpResult r;
-    screened = refine_pose(cloud, indices, model, start, s, icp_points_ / 2, screen_iterations_, r);
+    screened = screen(cloud, indices, model, start, s, r);
     const double violated =
         free_space_violation(frame, table, model, screened, s, kScreenFreeSpaceSamples);
     log().trace("{} at scale {:.3f}: cost {:.5f}, violation {:.3f}", views_.model(model).id, s,
@@ -1202,9 +1207,9 @@ class GlobalRecogniser final : public Recogniser {
     for (int k = 1; k <= steps; ++k) {
       const double scale = s * (1 - k * kSizeStep);
       if (scale < min_scale_) break;
-      Eigen::Isometry3d pose;
-      screened_cost(cloud, indices, frame, table, model, at_scale(model, fitted, s, scale), scale,
-                    pose);
+      IcpResult r;
+      const Eigen::Isometry3d pose =
+          screen(cloud, indices, model, at_scale(model, fitted, s, scale), scale, r);
       if (seen_surface(frame, model, pose, scale).overhang > max_overhang_) continue;
       const Fit f = fit(cloud, indices, frame, table, model, pose, scale);
       if (!passes(f)) return std::nullopt;
@@ -1371,8 +1376,7 @@ class GlobalRecogniser final : public Recogniser {
     }
     // Seen past only where the 8 pixels around see past too: the silhouette's rim
     // pixels, which a pose a pixel off puts on either side, do not count.
-    auto seen_past_around = [&](long pixel, double depth) {
-      const int u = static_cast<int>(pixel % w), v = static_cast<int>(pixel / w);
+    auto seen_past_around = [&](int u, int v, double depth) {
       for (int dv = -1; dv <= 1; ++dv)
         for (int du = -1; du <= 1; ++du) {
           if (u + du < 0 || u + du >= w || v + dv < 0 || v + dv >= h) continue;
@@ -1382,19 +1386,18 @@ class GlobalRecogniser final : public Recogniser {
       return true;
     };
     int turned = 0, seen = 0, past = 0;
-    for (std::size_t i = 0; i < nearest.size(); ++i) {
-      const double depth = nearest[i];
-      if (!std::isfinite(depth)) continue;
-      const long pixel =
-          static_cast<long>(v0 + static_cast<int>(i) / bw) * w + u0 + static_cast<int>(i) % bw;
-      const float z = image[static_cast<std::size_t>(pixel)].z;
-      if (!std::isfinite(z)) continue;
-      ++turned;
-      if (std::abs(z - depth) <= free_space_tolerance_)
-        ++seen;
-      else if (z > depth && seen_past_around(pixel, depth))
-        ++past;
-    }
+    for (int v = v0; v <= v1; ++v)
+      for (int u = u0; u <= u1; ++u) {
+        const double depth = nearest[static_cast<std::size_t>((v - v0) * bw + (u - u0))];
+        if (!std::isfinite(depth)) continue;
+        const float z = image.at(u, v).z;
+        if (!std::isfinite(z)) continue;
+        ++turned;
+        if (std::abs(z - depth) <= free_space_tolerance_)
+          ++seen;
+        else if (z > depth && seen_past_around(u, v, depth))
+          ++past;
+      }
     if (!turned) return {};
     return {static_cast<double>(seen) / turned, static_cast<double>(past) / turned};
   }
