@@ -42,6 +42,16 @@ render::SyntheticScene rendered(const std::string& set, std::uint64_t seed) {
   return std::move(*scene);
 }
 
+// The frame the camera of `scene` gives as `cloud` (the scene's own by default).
+Frame frame_of(const render::SyntheticScene& scene, const std::string& origin,
+               Cloud::Ptr cloud = nullptr) {
+  Frame frame;
+  frame.cloud = cloud ? std::move(cloud) : scene.cloud;
+  frame.camera = scene.camera;
+  frame.origin = origin;
+  return frame;
+}
+
 // The named objects of the recogniser on the project's fruit library, with `extra`
 // parameters (", name: value ...") added.
 std::vector<SceneObject> recognised(const Frame& frame, const std::string& extra) {
@@ -61,10 +71,7 @@ TEST_CASE("a pear seen end-on is placed by the search from finer yaws") {
   REQUIRE(scene.truth.objects.size() >= 1);
   const SceneObject& pear = scene.truth.objects.front();
   REQUIRE(pear.name == "pear");
-  Frame frame;
-  frame.cloud = scene.cloud;
-  frame.camera = scene.camera;
-  frame.origin = "dataset A, seed 7030";
+  const Frame frame = frame_of(scene, "dataset A, seed 7030");
 
   auto error = [&](const std::string& extra) {
     const auto objects = recognised(frame, extra);
@@ -88,10 +95,7 @@ TEST_CASE("fruit seen through another tone curve are named after the colour corr
   perception::Indices all(linear->size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
   perception::correct_colours(perception::colour_table({2.2, 1.0, 1.0}), all, *linear);
-  Frame frame;
-  frame.cloud = linear;
-  frame.camera = scene.camera;
-  frame.origin = "dataset D, seed 7000, tone curve 2.2";
+  const Frame frame = frame_of(scene, "dataset D, seed 7000, tone curve 2.2", linear);
 
   // Truth fruit with an object of their name within 2 cm.
   auto named_right = [&](const std::string& extra) {
@@ -118,10 +122,7 @@ TEST_CASE("a fit the camera sees past is shrunk: a banana touching its neighbour
   for (const SceneObject& t : scene.truth.objects)
     if (t.name == "banana" && (t.pose.translation() - near).norm() < 0.02) banana = &t;
   REQUIRE(banana != nullptr);
-  Frame frame;
-  frame.cloud = scene.cloud;
-  frame.camera = scene.camera;
-  frame.origin = "dataset H, seed 6012";
+  const Frame frame = frame_of(scene, "dataset H, seed 6012");
 
   // The position error of the banana named nearest the truth (m).
   auto error = [&](const std::string& extra) {
