@@ -53,6 +53,15 @@ constexpr double kShrunkRmsTolerance = 1.1;
 // Sizes are chosen again in steps of this share of the fit's.
 constexpr double kSizeStep = 0.05;
 
+// `pose` turned by `angle` about the line through `centre` along `axis`.
+Eigen::Isometry3d turned(const Eigen::Isometry3d& pose, const Eigen::Vector3d& centre,
+                         const Eigen::Vector3d& axis, double angle) {
+  Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+  turn.linear() = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  turn.translation() = centre - turn.linear() * centre;
+  return turn * pose;
+}
+
 double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
@@ -208,6 +217,11 @@ class GlobalRecogniser final : public Recogniser {
                      "the sizes of the fallback's objects (and of the axis fit's) are chosen "
                      "again within this share of their own, in 5 % steps, by the fit and free "
                      "space (the fallback's ICP cannot shrink a model too large); 0 = keep"),
+        param_bool("fallback_refit", true,
+                   "each fallback object is fitted again like a views' fit, on the cluster's "
+                   "points nearest it, from its pose and that pose turned a quarter and a half "
+                   "turn about the vertical (asymmetric models), then stood on the table and "
+                   "shrunk where the camera sees past it"),
         param_bool("colour_correction", true,
                    "per frame, the tone curve and the red and blue gains under which the "
                    "clusters' colours lie nearest the model library's views, applied before "
@@ -261,6 +275,7 @@ class GlobalRecogniser final : public Recogniser {
     fallback_min_colour_ = p.get_double("fallback_min_colour");
     fallback_max_free_space_ = p.get_double("fallback_max_free_space");
     fallback_rescale_ = p.get_double("fallback_rescale");
+    fallback_refit_ = p.get_bool("fallback_refit");
     axis_fit_ = p.get_bool("axis_fit");
     colour_correction_ = p.get_bool("colour_correction");
     colour_prior_ = p.get_double("colour_correction_prior");
@@ -670,12 +685,8 @@ class GlobalRecogniser final : public Recogniser {
       // the model resting on the table both ways, and keep the best fit after ICP.
       // "Symmetric" models get the same: a carambola on its side is not symmetric
       // about the vertical.
-      std::vector<Eigen::Isometry3d> starts{pose};
       const Eigen::Vector3d centre = pose * (s * model.box_centre);
-      Eigen::Isometry3d turned = Eigen::Isometry3d::Identity();
-      turned.linear() = Eigen::AngleAxisd(kPi, table.up.normalized()).toRotationMatrix();
-      turned.translation() = centre - turned.linear() * centre;
-      starts.push_back(turned * pose);
+      std::vector<Eigen::Isometry3d> starts{pose, turned(pose, centre, table.up, kPi)};
       // The model as it rests (its z up, as it was modelled on a table), its long side
       // along the cluster's, and across it: the views sample the yaw only coarsely, and
       // the visible half of a nearly round fruit (lemon, peach) spreads along no
@@ -709,21 +720,7 @@ class GlobalRecogniser final : public Recogniser {
         const Fit all = best_start(cloud, c.indices, frame, table, v.model, s, starts, false);
         if (passes(all) && all.cost < best.cost) best = all;
       }
-      if (passes(best)) rest_on_table(cloud, c.indices, frame, table, v.model, s, best);
-      // A fit the camera sees past is too large (a cluster that takes in a neighbour's
-      // points measures large): it is shrunk until the camera does not see past it, and
-      // kept when it explains the points about as well.
-      if (passes(best) && max_overhang_ > 0) {
-        const double overhang = seen_surface(frame, v.model, best.pose, s).overhang;
-        if (overhang > max_overhang_)
-          if (const auto resized = shrunk(cloud, c.indices, frame, table, v.model, best.pose, s);
-              resized && resized->fit.rms <= kShrunkRmsTolerance * best.rms) {
-            log().debug("overhang {:.3f}: {} resized from {:.3f} to {:.3f}", overhang, model.id, s,
-                        resized->scale);
-            best = resized->fit, s = resized->scale;
-            rest_on_table(cloud, c.indices, frame, table, v.model, s, best);
-          }
-      }
+      if (passes(best)) settle(cloud, c.indices, frame, table, v.model, s, best);
       o.extra["icp_inliers"] = std::to_string(best.inliers);
       o.extra["icp_rms"] = std::to_string(best.rms);
     } else {
@@ -916,7 +913,7 @@ class GlobalRecogniser final : public Recogniser {
     // belongs to the detection it lies nearest, so that one fruit's size is not chosen on
     // its neighbour's points.
     std::vector<std::vector<float>> dist2;
-    if (fallback_rescale_ > 0)
+    if (fallback_rescale_ > 0 || fallback_refit_)
       for (const auto& d : out->detections) {
         dist2.push_back(
             squared_distances(cloud, c.indices, {static_cast<int>(d.model), d.pose, d.scale}));
@@ -938,25 +935,31 @@ class GlobalRecogniser final : public Recogniser {
             views_.model(model).id, violation, d.rmse, flat, d.colour);
         continue;
       }
-      // The fallback's similarity ICP pulls the model only towards the points it sees, so
-      // a model too large is never shrunk: its size is chosen again by free space, on the
-      // cluster's points near it.
-      sortcell::localfeatures::Detection sized = d;
-      if (fallback_rescale_ > 0) {
+      // The cluster's points within `explain_distance` of this object and no nearer
+      // another.
+      pp::Indices near;
+      if (!dist2.empty()) {
         const float max2 = static_cast<float>(explain_distance_ * explain_distance_);
-        pp::Indices near;
         for (std::size_t k = 0; k < c.indices.size(); ++k) {
           const float own = dist2[i][k];
           bool nearest = own <= max2;
           for (std::size_t j = 0; j < dist2.size() && nearest; ++j) nearest = dist2[j][k] >= own;
           if (nearest) near.push_back(c.indices[k]);
         }
-        if (const auto resized = rescaled(cloud, near, frame, table, model, d.pose, d.scale)) {
-          sized.pose = resized->fit.pose;
-          sized.scale = resized->scale;
-          violation = resized->fit.violated;
-        }
       }
+      // The fallback's similarity ICP pulls the model only towards the points it sees, so
+      // a model too large is never shrunk: its size is chosen again by free space, on the
+      // points near it.
+      sortcell::localfeatures::Detection sized = d;
+      auto take = [&](const SizedFit& r) {
+        sized.pose = r.fit.pose, sized.scale = r.scale, violation = r.fit.violated;
+      };
+      if (fallback_rescale_ > 0)
+        if (const auto resized = rescaled(cloud, near, frame, table, model, d.pose, d.scale))
+          take(*resized);
+      if (fallback_refit_)
+        if (const auto refit = refitted(cloud, near, frame, table, model, sized.pose, sized.scale))
+          take(*refit);
       if (fallback_max_free_space_ > 0 && violation > fallback_max_free_space_) {
         log().debug("fallback's {} refused: free-space violation {:.3f} at its size",
                     views_.model(model).id, violation);
@@ -1171,13 +1174,13 @@ class GlobalRecogniser final : public Recogniser {
   // past it, one too small leaves the ends of its points unexplained. Sizes within
   // `fallback_rescale` of s in steps of 5 % (the box centre kept) are screened like the
   // ICP starts and the best is refined: that fit, when it is at another size and passes.
-  struct Resized {
+  struct SizedFit {
     Fit fit;
     double scale = 1.0;
   };
-  std::optional<Resized> rescaled(const Cloud& cloud, const pp::Indices& indices,
-                                  const Frame& frame, const TableFrame& table, int model,
-                                  const Eigen::Isometry3d& fitted, double s) const {
+  std::optional<SizedFit> rescaled(const Cloud& cloud, const pp::Indices& indices,
+                                   const Frame& frame, const TableFrame& table, int model,
+                                   const Eigen::Isometry3d& fitted, double s) const {
     if (static_cast<int>(indices.size()) < cluster_.min_size) return std::nullopt;
     const int steps = static_cast<int>(std::lround(fallback_rescale_ / kSizeStep));
     double best_cost = std::numeric_limits<double>::infinity(), best_scale = s;
@@ -1194,15 +1197,15 @@ class GlobalRecogniser final : public Recogniser {
         "{} at scale {:.3f} instead of {:.3f}: inliers {:.3f}, rms {:.4f}, violation {:.3f}",
         views_.model(model).id, best_scale, s, f.inliers, f.rms, f.violated);
     if (!passes(f)) return std::nullopt;
-    return Resized{f, best_scale};
+    return SizedFit{f, best_scale};
   }
 
   // A fit the camera sees past is too large: the largest size below s, in 5 % steps to
   // `fallback_rescale` below it (the box centre kept), at which the screened fit is seen
   // past on at most `max_overhang`; that fit refined, when it passes.
-  std::optional<Resized> shrunk(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
-                                const TableFrame& table, int model, const Eigen::Isometry3d& fitted,
-                                double s) const {
+  std::optional<SizedFit> shrunk(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
+                                 const TableFrame& table, int model,
+                                 const Eigen::Isometry3d& fitted, double s) const {
     const int steps = static_cast<int>(std::lround(fallback_rescale_ / kSizeStep));
     for (int k = 1; k <= steps; ++k) {
       const double scale = s * (1 - k * kSizeStep);
@@ -1213,9 +1216,48 @@ class GlobalRecogniser final : public Recogniser {
       if (seen_surface(frame, model, pose, scale).overhang > max_overhang_) continue;
       const Fit f = fit(cloud, indices, frame, table, model, pose, scale);
       if (!passes(f)) return std::nullopt;
-      return Resized{f, scale};
+      return SizedFit{f, scale};
     }
     return std::nullopt;
+  }
+
+  // A passing fit stood on the table (rest_on_table); then, when the camera sees past
+  // it, it is too large (a cluster that takes in a neighbour's points measures large):
+  // it is shrunk until the camera does not see past it, kept when it explains the
+  // points about as well, and stood on the table again.
+  void settle(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
+              const TableFrame& table, int model, double& s, Fit& best) const {
+    rest_on_table(cloud, indices, frame, table, model, s, best);
+    if (max_overhang_ <= 0) return;
+    const double overhang = seen_surface(frame, model, best.pose, s).overhang;
+    if (overhang <= max_overhang_) return;
+    const auto resized = shrunk(cloud, indices, frame, table, model, best.pose, s);
+    if (!resized || resized->fit.rms > kShrunkRmsTolerance * best.rms) return;
+    log().debug("overhang {:.3f}: {} resized from {:.3f} to {:.3f}", overhang,
+                views_.model(model).id, s, resized->scale);
+    best = resized->fit, s = resized->scale;
+    rest_on_table(cloud, indices, frame, table, model, s, best);
+  }
+
+  // A fallback object fitted again as the views' fits are. The fallback's ICP reaches
+  // only `fallback_icp_distance` and turns a pear whose neck it took for its body by a
+  // quarter or half turn; the ICP here reaches `icp_max_distance` on the points nearest
+  // the object, from its pose and (asymmetric models) that pose turned about the
+  // vertical, and the passing fit of lowest cost is settled. Empty when none passes.
+  std::optional<SizedFit> refitted(const Cloud& cloud, const pp::Indices& indices,
+                                   const Frame& frame, const TableFrame& table, int model,
+                                   const Eigen::Isometry3d& pose, double s) const {
+    if (static_cast<int>(indices.size()) < cluster_.min_size) return std::nullopt;
+    std::vector<Eigen::Isometry3d> starts{pose};
+    if (!views_.model(model).symmetric) {
+      const Eigen::Vector3d centre = pose * (s * views_.model(model).box_centre);
+      for (double angle : {kPi, kPi / 2, -kPi / 2})
+        starts.push_back(turned(pose, centre, table.up, angle));
+    }
+    Fit f = best_start(cloud, indices, frame, table, model, s, starts, false);
+    if (!passes(f)) return std::nullopt;
+    settle(cloud, indices, frame, table, model, s, f);
+    return SizedFit{f, s};
   }
 
   // Points flatter than `min_flatness_ratio` times the model's flattest view are not
@@ -1486,6 +1528,7 @@ class GlobalRecogniser final : public Recogniser {
   double fallback_min_colour_ = 0.6;
   double fallback_max_free_space_ = 0.1;
   double fallback_rescale_ = 0.15;
+  bool fallback_refit_ = true;
   bool axis_fit_ = true;
   bool colour_correction_ = true;
   double colour_prior_ = 1.5;

@@ -14,6 +14,10 @@
 // its cluster measures 1.1 times the model, and the fit at that size overhangs the
 // table at its tip. Shrunk until the camera no longer sees past it, it must be placed
 // within 12 mm.
+//
+// A pear of the same scene, under a lemon: the fallback names it but turns it by 150
+// deg, 21 mm off; fitted again from its pose turned about the vertical, it must be
+// placed within 10 mm.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
@@ -63,6 +67,26 @@ std::vector<SceneObject> recognised(const Frame& frame, const std::string& extra
   auto result = recogniser->recognise(frame);
   REQUIRE(result.ok());
   return named(*result);
+}
+
+// The truth object called `name` within 2 cm of `near`.
+const SceneObject& truth_near(const render::SyntheticScene& scene, const std::string& name,
+                              const Eigen::Vector3d& near) {
+  const SceneObject* found = nullptr;
+  for (const SceneObject& t : scene.truth.objects)
+    if (t.name == name && (t.pose.translation() - near).norm() < 0.02) found = &t;
+  REQUIRE(found != nullptr);
+  return *found;
+}
+
+// The distance (m) from `truth` to the recognised object of its name nearest it (1 m
+// when there is none), with `extra` parameters.
+double error_of(const Frame& frame, const SceneObject& truth, const std::string& extra) {
+  double best = 1.0;
+  for (const SceneObject& o : recognised(frame, extra))
+    if (o.name == truth.name)
+      best = std::min(best, (o.pose.translation() - truth.pose.translation()).norm());
+  return best;
 }
 }  // namespace
 
@@ -117,23 +141,20 @@ TEST_CASE("fruit seen through another tone curve are named after the colour corr
 
 TEST_CASE("a fit the camera sees past is shrunk: a banana touching its neighbours") {
   const render::SyntheticScene scene = rendered("H", 6012);
-  const Eigen::Vector3d near(0.74, -0.18, 0.02);  // where this banana lies
-  const SceneObject* banana = nullptr;
-  for (const SceneObject& t : scene.truth.objects)
-    if (t.name == "banana" && (t.pose.translation() - near).norm() < 0.02) banana = &t;
-  REQUIRE(banana != nullptr);
+  const SceneObject& banana = truth_near(scene, "banana", {0.74, -0.18, 0.02});
   const Frame frame = frame_of(scene, "dataset H, seed 6012");
-
-  // The position error of the banana named nearest the truth (m).
-  auto error = [&](const std::string& extra) {
-    double best = 1.0;
-    for (const SceneObject& o : recognised(frame, extra))
-      if (o.name == "banana")
-        best = std::min(best, (o.pose.translation() - banana->pose.translation()).norm());
-    return best;
-  };
-  const double shrunk = error("");
-  const double kept = error(", max_overhang: 0");
+  const double shrunk = error_of(frame, banana, "");
+  const double kept = error_of(frame, banana, ", max_overhang: 0");
   CHECK(shrunk < 0.012);
   CHECK(kept > 0.015);  // the test has teeth: at the cluster's size it is 18 mm off
+}
+
+TEST_CASE("the fallback's objects are fitted again: a pear it turned half round") {
+  const render::SyntheticScene scene = rendered("H", 6012);
+  const SceneObject& pear = truth_near(scene, "pear", {0.66, -0.13, 0.05});
+  const Frame frame = frame_of(scene, "dataset H, seed 6012");
+  const double refitted = error_of(frame, pear, "");
+  const double as_found = error_of(frame, pear, ", fallback_refit: false");
+  CHECK(refitted < 0.01);
+  CHECK(as_found > 0.015);  // the test has teeth: as the fallback placed it, 21 mm off
 }
