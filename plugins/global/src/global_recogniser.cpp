@@ -180,7 +180,7 @@ class GlobalRecogniser final : public Recogniser {
         param_double("max_overhang", 0.08, 0.0, 1.0,
                      "a fit whose surface turned to the camera is seen past on more than this "
                      "share is shrunk, in 5 % steps, until it is not; 0 = keep its size"),
-        param_double("min_flatness_ratio", 0.75, 0.0, 1.0,
+        param_double("min_flatness_ratio", 0.8, 0.0, 1.0,
                      "objects whose points lie flatter than this share of their model's flattest "
                      "view are unknown (a disc or box face fitted by a fruit's cap); 0 = no check"),
         param_double("max_free_space_violation", 0.15, 0.0, 1.0,
@@ -1533,7 +1533,7 @@ class GlobalRecogniser final : public Recogniser {
   bool colour_correction_ = true;
   double colour_prior_ = 1.5;
   std::vector<Axis> model_axes_;  // each model cloud's principal axis (fit_along_axis)
-  double min_flatness_ratio_ = 0.75;
+  double min_flatness_ratio_ = 0.8;
   double explain_distance_ = 0.01;
 };
 
