@@ -720,13 +720,6 @@ class GlobalRecogniser final : public Recogniser {
         const Fit all = best_start(cloud, c.indices, frame, table, v.model, s, starts, false);
         if (passes(all) && all.cost < best.cost) best = all;
       }
-      // The search's fit of an asymmetric model (banana, pear) has not settled: fitted once
-      // more from where it ended, as a start is (screened, then fully), it is kept when
-      // its cost is lower.
-      if (passes(best) && !model.symmetric) {
-        const Fit again = best_start(cloud, c.indices, frame, table, v.model, s, {best.pose}, true);
-        if (passes(again) && again.cost < best.cost) best = again;
-      }
       if (passes(best)) settle(cloud, c.indices, frame, table, v.model, s, best);
       o.extra["icp_inliers"] = std::to_string(best.inliers);
       o.extra["icp_rms"] = std::to_string(best.rms);
