@@ -1427,21 +1427,21 @@ class GlobalRecogniser final : public Recogniser {
         }
       return true;
     };
-    int turned = 0, seen = 0, past = 0;
+    int facing = 0, seen = 0, past = 0;
     for (int v = v0; v <= v1; ++v)
       for (int u = u0; u <= u1; ++u) {
         const double depth = nearest[static_cast<std::size_t>((v - v0) * bw + (u - u0))];
         if (!std::isfinite(depth)) continue;
         const float z = image.at(u, v).z;
         if (!std::isfinite(z)) continue;
-        ++turned;
+        ++facing;
         if (std::abs(z - depth) <= free_space_tolerance_)
           ++seen;
         else if (z > depth && seen_past_around(u, v, depth))
           ++past;
       }
-    if (!turned) return {};
-    return {static_cast<double>(seen) / turned, static_cast<double>(past) / turned};
+    if (!facing) return {};
+    return {static_cast<double>(seen) / facing, static_cast<double>(past) / facing};
   }
 
   // An object on a table rests as it was modelled, its z up; a model reconstructed

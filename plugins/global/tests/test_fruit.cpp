@@ -69,6 +69,12 @@ std::vector<SceneObject> recognised(const Frame& frame, const std::string& extra
   return named(*result);
 }
 
+// Dataset H, seed 6012, rendered once for the cases that read it.
+const render::SyntheticScene& h_6012() {
+  static const render::SyntheticScene scene = rendered("H", 6012);
+  return scene;
+}
+
 // The truth object called `name` within 2 cm of `near`.
 const SceneObject& truth_near(const render::SyntheticScene& scene, const std::string& name,
                               const Eigen::Vector3d& near) {
@@ -140,7 +146,7 @@ TEST_CASE("fruit seen through another tone curve are named after the colour corr
 }
 
 TEST_CASE("a fit the camera sees past is shrunk: a banana touching its neighbours") {
-  const render::SyntheticScene scene = rendered("H", 6012);
+  const render::SyntheticScene& scene = h_6012();
   const SceneObject& banana = truth_near(scene, "banana", {0.74, -0.18, 0.02});
   const Frame frame = frame_of(scene, "dataset H, seed 6012");
   const double shrunk = error_of(frame, banana, "");
@@ -150,7 +156,7 @@ TEST_CASE("a fit the camera sees past is shrunk: a banana touching its neighbour
 }
 
 TEST_CASE("the fallback's objects are fitted again: a pear it turned half round") {
-  const render::SyntheticScene scene = rendered("H", 6012);
+  const render::SyntheticScene& scene = h_6012();
   const SceneObject& pear = truth_near(scene, "pear", {0.66, -0.13, 0.05});
   const Frame frame = frame_of(scene, "dataset H, seed 6012");
   const double refitted = error_of(frame, pear, "");
