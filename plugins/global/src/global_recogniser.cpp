@@ -222,6 +222,10 @@ class GlobalRecogniser final : public Recogniser {
                    "points nearest it, from its pose and that pose turned a quarter and a half "
                    "turn about the vertical (asymmetric models), then stood on the table and "
                    "shrunk where the camera sees past it"),
+        param_bool("fill_underside", true,
+                   "the refit of the fallback's objects and the axis fit use each model with "
+                   "its underside filled by its top mirrored about mid-height: a model built "
+                   "from views above a table has none, and a leaning fruit shows some"),
         param_bool("colour_correction", true,
                    "per frame, the tone curve and the red and blue gains under which the "
                    "clusters' colours lie nearest the model library's views, applied before "
@@ -276,6 +280,7 @@ class GlobalRecogniser final : public Recogniser {
     fallback_max_free_space_ = p.get_double("fallback_max_free_space");
     fallback_rescale_ = p.get_double("fallback_rescale");
     fallback_refit_ = p.get_bool("fallback_refit");
+    leaning_ = p.get_bool("fill_underside") ? ModelSurface::whole : ModelSurface::as_built;
     axis_fit_ = p.get_bool("axis_fit");
     colour_correction_ = p.get_bool("colour_correction");
     colour_prior_ = p.get_double("colour_correction_prior");
@@ -709,7 +714,8 @@ class GlobalRecogniser final : public Recogniser {
         }
       };
       add_resting(4);
-      best = best_start(cloud, c.indices, frame, table, v.model, s, starts, true);
+      best = best_start(cloud, c.indices, frame, table, v.model, ModelSurface::as_built, s, starts,
+                        true);
       // A fit that passes but still contradicts some free space may be a pear seen
       // end-on, whose visible cap spreads along no direction: every start and the
       // resting model at finer yaws are refined, and the lowest cost wins. (A fit that
@@ -717,10 +723,12 @@ class GlobalRecogniser final : public Recogniser {
       if (passes(best) && best.violated > clean_violation_ &&
           occluded_share(frame, c.indices) <= kFineYawsMaxOccluded) {
         add_resting(fine_yaws_);
-        const Fit all = best_start(cloud, c.indices, frame, table, v.model, s, starts, false);
+        const Fit all = best_start(cloud, c.indices, frame, table, v.model, ModelSurface::as_built,
+                                   s, starts, false);
         if (passes(all) && all.cost < best.cost) best = all;
       }
-      if (passes(best)) settle(cloud, c.indices, frame, table, v.model, s, best);
+      if (passes(best))
+        settle(cloud, c.indices, frame, table, v.model, ModelSurface::as_built, s, best);
       o.extra["icp_inliers"] = std::to_string(best.inliers);
       o.extra["icp_rms"] = std::to_string(best.rms);
     } else {
@@ -822,18 +830,19 @@ class GlobalRecogniser final : public Recogniser {
           pose.linear() = in_scene * in_model.transpose();
           pose.translation() = seen.mean - pose.linear() * (s * own.mean);
           Eigen::Isometry3d screened;
-          const double cost = screened_cost(cloud, c.indices, frame, table, k, pose, s, screened);
+          const double cost =
+              screened_cost(cloud, c.indices, frame, table, k, leaning_, pose, s, screened);
           if (!best || cost < best->cost) best = Start{cost, k, s, screened};
         }
     }
     if (!best) return std::nullopt;
-    Fit f = fit(cloud, c.indices, frame, table, best->model, best->pose, best->s);
+    Fit f = fit(cloud, c.indices, frame, table, best->model, leaning_, best->pose, best->s);
     // The length misses what the table cut off the lower end: the size as the fallback's.
     if (fallback_rescale_ > 0)
       if (const auto resized =
-              rescaled(cloud, c.indices, frame, table, best->model, f.pose, best->s))
+              rescaled(cloud, c.indices, frame, table, best->model, leaning_, f.pose, best->s))
         f = resized->fit, best->s = resized->scale;
-    const double covered = seen_surface(frame, best->model, f.pose, best->s).covered;
+    const double covered = seen_surface(frame, best->model, leaning_, f.pose, best->s).covered;
     log().debug(
         "cluster of {} points fitted along its axis by {}: inliers {:.3f}, rms {:.4f}, "
         "violation {:.3f}, coverage {:.3f}",
@@ -955,7 +964,8 @@ class GlobalRecogniser final : public Recogniser {
         sized.pose = r.fit.pose, sized.scale = r.scale, violation = r.fit.violated;
       };
       if (fallback_rescale_ > 0)
-        if (const auto resized = rescaled(cloud, near, frame, table, model, d.pose, d.scale))
+        if (const auto resized =
+                rescaled(cloud, near, frame, table, model, ModelSurface::as_built, d.pose, d.scale))
           take(*resized);
       if (fallback_refit_)
         if (const auto refit = refitted(cloud, near, frame, table, model, sized.pose, sized.scale))
@@ -1034,7 +1044,7 @@ class GlobalRecogniser final : public Recogniser {
           ((to_model * cloud[i].getVector3fMap().cast<double>()) / p.scale).cast<float>();
       queries.insert(queries.end(), {q.x(), q.y(), q.z()});
     }
-    return views_.aligner(p.model).squared_distances(std::move(queries));
+    return views_.aligner(p.model, ModelSurface::as_built).squared_distances(std::move(queries));
   }
 
   // Two solid objects cannot share space: a named object whose centre lies inside an
@@ -1100,12 +1110,12 @@ class GlobalRecogniser final : public Recogniser {
   // every start is refined and the passing fit of lowest cost wins. When all fail, the
   // best-screened one's failure is returned. `starts` is not empty.
   Fit best_start(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
-                 const TableFrame& table, int model, double s,
+                 const TableFrame& table, int model, ModelSurface surface, double s,
                  const std::vector<Eigen::Isometry3d>& starts, bool first) const {
     std::vector<std::pair<double, Eigen::Isometry3d>> ranked;  // screened cost, pose
     for (const auto& start : starts) {
       IcpResult r;
-      const Eigen::Isometry3d screened = screen(cloud, indices, model, start, s, r);
+      const Eigen::Isometry3d screened = screen(cloud, indices, model, surface, start, s, r);
       ranked.emplace_back(
           r.cost + icp_.max_distance * free_space_violation(frame, table, model, screened, s,
                                                             kScreenFreeSpaceSamples),
@@ -1115,7 +1125,7 @@ class GlobalRecogniser final : public Recogniser {
                      [](const auto& a, const auto& b) { return a.first < b.first; });
     Fit best;
     for (std::size_t k = 0; k < ranked.size(); ++k) {
-      const Fit f = fit(cloud, indices, frame, table, model, ranked[k].second, s);
+      const Fit f = fit(cloud, indices, frame, table, model, surface, ranked[k].second, s);
       log().debug(
           "start {} of {} (screened {:.4f}): inliers {:.3f}, free-space violation {:.3f}, "
           "cost {:.4f}",
@@ -1128,18 +1138,21 @@ class GlobalRecogniser final : public Recogniser {
 
   // The short screening ICP: `icp_screen_iterations` on half of `icp_points`.
   Eigen::Isometry3d screen(const Cloud& cloud, const pp::Indices& indices, int model,
-                           const Eigen::Isometry3d& start, double s, IcpResult& r) const {
-    return refine_pose(cloud, indices, model, start, s, icp_points_ / 2, screen_iterations_, r);
+                           ModelSurface surface, const Eigen::Isometry3d& start, double s,
+                           IcpResult& r) const {
+    return refine_pose(cloud, indices, model, surface, start, s, icp_points_ / 2,
+                       screen_iterations_, r);
   }
 
   // A start screened: the short ICP on half the points from `start` (its end in
   // `screened`), then its cost (m): the truncated mean distance plus `icp_max_distance`
   // per contradicted share of free space, read on few model points.
   double screened_cost(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
-                       const TableFrame& table, int model, const Eigen::Isometry3d& start, double s,
+                       const TableFrame& table, int model, ModelSurface surface,
+                       const Eigen::Isometry3d& start, double s,
                        Eigen::Isometry3d& screened) const {
     IcpResult r;
-    screened = screen(cloud, indices, model, start, s, r);
+    screened = screen(cloud, indices, model, surface, start, s, r);
     const double violated =
         free_space_violation(frame, table, model, screened, s, kScreenFreeSpaceSamples);
     log().trace("{} at scale {:.3f}: cost {:.5f}, violation {:.3f}", views_.model(model).id, s,
@@ -1150,11 +1163,12 @@ class GlobalRecogniser final : public Recogniser {
   // The full ICP from `start` (turning only about `axis` when given), then the
   // free-space check of where it ends.
   Fit fit(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
-          const TableFrame& table, int model, const Eigen::Isometry3d& start, double s,
-          const Eigen::Vector3d& axis = Eigen::Vector3d::Zero()) const {
+          const TableFrame& table, int model, ModelSurface surface, const Eigen::Isometry3d& start,
+          double s, const Eigen::Vector3d& axis = Eigen::Vector3d::Zero()) const {
     IcpResult r;
     Fit f;
-    f.pose = refine_pose(cloud, indices, model, start, s, icp_points_, icp_.iterations, r, axis);
+    f.pose = refine_pose(cloud, indices, model, surface, start, s, icp_points_, icp_.iterations, r,
+                         axis);
     f.inliers = r.inlier_fraction, f.rms = s * r.rms;
     f.violated = free_space_violation(frame, table, model, f.pose, s);
     f.cost = s * r.cost + icp_.max_distance * f.violated;
@@ -1180,19 +1194,20 @@ class GlobalRecogniser final : public Recogniser {
   };
   std::optional<SizedFit> rescaled(const Cloud& cloud, const pp::Indices& indices,
                                    const Frame& frame, const TableFrame& table, int model,
-                                   const Eigen::Isometry3d& fitted, double s) const {
+                                   ModelSurface surface, const Eigen::Isometry3d& fitted,
+                                   double s) const {
     if (static_cast<int>(indices.size()) < cluster_.min_size) return std::nullopt;
     const int steps = static_cast<int>(std::lround(fallback_rescale_ / kSizeStep));
     double best_cost = std::numeric_limits<double>::infinity(), best_scale = s;
     Eigen::Isometry3d best_screened, pose;
     for (int k = -steps; k <= steps; ++k) {
       const double scale = std::clamp(s * (1 + k * kSizeStep), min_scale_, max_scale_);
-      const double cost = screened_cost(cloud, indices, frame, table, model,
+      const double cost = screened_cost(cloud, indices, frame, table, model, surface,
                                         at_scale(model, fitted, s, scale), scale, pose);
       if (cost < best_cost) best_cost = cost, best_scale = scale, best_screened = pose;
     }
     if (best_scale == s) return std::nullopt;
-    const Fit f = fit(cloud, indices, frame, table, model, best_screened, best_scale);
+    const Fit f = fit(cloud, indices, frame, table, model, surface, best_screened, best_scale);
     log().debug(
         "{} at scale {:.3f} instead of {:.3f}: inliers {:.3f}, rms {:.4f}, violation {:.3f}",
         views_.model(model).id, best_scale, s, f.inliers, f.rms, f.violated);
@@ -1204,7 +1219,7 @@ class GlobalRecogniser final : public Recogniser {
   // `fallback_rescale` below it (the box centre kept), at which the screened fit is seen
   // past on at most `max_overhang`; that fit refined, when it passes.
   std::optional<SizedFit> shrunk(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
-                                 const TableFrame& table, int model,
+                                 const TableFrame& table, int model, ModelSurface surface,
                                  const Eigen::Isometry3d& fitted, double s) const {
     const int steps = static_cast<int>(std::lround(fallback_rescale_ / kSizeStep));
     for (int k = 1; k <= steps; ++k) {
@@ -1212,9 +1227,9 @@ class GlobalRecogniser final : public Recogniser {
       if (scale < min_scale_) break;
       IcpResult r;
       const Eigen::Isometry3d pose =
-          screen(cloud, indices, model, at_scale(model, fitted, s, scale), scale, r);
-      if (seen_surface(frame, model, pose, scale).overhang > max_overhang_) continue;
-      const Fit f = fit(cloud, indices, frame, table, model, pose, scale);
+          screen(cloud, indices, model, surface, at_scale(model, fitted, s, scale), scale, r);
+      if (seen_surface(frame, model, surface, pose, scale).overhang > max_overhang_) continue;
+      const Fit f = fit(cloud, indices, frame, table, model, surface, pose, scale);
       if (!passes(f)) return std::nullopt;
       return SizedFit{f, scale};
     }
@@ -1226,17 +1241,18 @@ class GlobalRecogniser final : public Recogniser {
   // it is shrunk until the camera does not see past it, kept when it explains the
   // points about as well, and stood on the table again.
   void settle(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
-              const TableFrame& table, int model, double& s, Fit& best) const {
-    rest_on_table(cloud, indices, frame, table, model, s, best);
+              const TableFrame& table, int model, ModelSurface surface, double& s,
+              Fit& best) const {
+    rest_on_table(cloud, indices, frame, table, model, surface, s, best);
     if (max_overhang_ <= 0) return;
-    const double overhang = seen_surface(frame, model, best.pose, s).overhang;
+    const double overhang = seen_surface(frame, model, surface, best.pose, s).overhang;
     if (overhang <= max_overhang_) return;
-    const auto resized = shrunk(cloud, indices, frame, table, model, best.pose, s);
+    const auto resized = shrunk(cloud, indices, frame, table, model, surface, best.pose, s);
     if (!resized || resized->fit.rms > kShrunkRmsTolerance * best.rms) return;
     log().debug("overhang {:.3f}: {} resized from {:.3f} to {:.3f}", overhang,
                 views_.model(model).id, s, resized->scale);
     best = resized->fit, s = resized->scale;
-    rest_on_table(cloud, indices, frame, table, model, s, best);
+    rest_on_table(cloud, indices, frame, table, model, surface, s, best);
   }
 
   // A fallback object fitted again as the views' fits are. The fallback's ICP reaches
@@ -1254,9 +1270,9 @@ class GlobalRecogniser final : public Recogniser {
       for (double angle : {kPi, kPi / 2, -kPi / 2})
         starts.push_back(turned(pose, centre, table.up, angle));
     }
-    Fit f = best_start(cloud, indices, frame, table, model, s, starts, false);
+    Fit f = best_start(cloud, indices, frame, table, model, leaning_, s, starts, false);
     if (!passes(f)) return std::nullopt;
-    settle(cloud, indices, frame, table, model, s, f);
+    settle(cloud, indices, frame, table, model, leaning_, s, f);
     return SizedFit{f, s};
   }
 
@@ -1312,6 +1328,7 @@ class GlobalRecogniser final : public Recogniser {
   // model's rim into violations; occluded points and pixels without a return say
   // nothing. The table is solid too: a model point sunk more than the tolerance into
   // it is contradicted (a fit could otherwise hide a fruit's top in the table).
+  // The model as built: a filled underside is a guess, and a guess refuses no fit.
   // Needs the frame's image grid; 0 without one.
   double free_space_violation(const Frame& frame, const TableFrame& table, int model,
                               const Eigen::Isometry3d& pose, double s,
@@ -1393,15 +1410,15 @@ class GlobalRecogniser final : public Recogniser {
   struct Surface {
     double covered = 0, overhang = 0;
   };
-  Surface seen_surface(const Frame& frame, int model, const Eigen::Isometry3d& pose,
-                       double s) const {
+  Surface seen_surface(const Frame& frame, int model, ModelSurface surface,
+                       const Eigen::Isometry3d& pose, double s) const {
     if (!has_image_grid(frame)) return {};
     const Cloud& image = *frame.cloud;
     const Eigen::Isometry3d to_camera = frame.camera.T_robot_camera.inverse() * pose;
     const int w = static_cast<int>(image.width), h = static_cast<int>(image.height);
     std::vector<Pixel> pixels;
     int u0 = w, u1 = -1, v0 = h, v1 = -1;
-    for (const auto& p : *views_.model(model).cloud)
+    for (const auto& p : views_.cloud(model, surface))
       if (const auto pixel =
               pixel_of(frame, to_camera * (s * p.getVector3fMap().cast<double>()), 0)) {
         pixels.push_back(*pixel);
@@ -1452,7 +1469,8 @@ class GlobalRecogniser final : public Recogniser {
   // one when it passes the same checks with an inlier RMS at most `rest_rms_tolerance`
   // above it. (Symmetric models keep the free fit: upright, round fruit sat lower.)
   void rest_on_table(const Cloud& cloud, const pp::Indices& indices, const Frame& frame,
-                     const TableFrame& table, int model, double s, Fit& best) const {
+                     const TableFrame& table, int model, ModelSurface surface, double s,
+                     Fit& best) const {
     if (rest_max_tilt_deg_ <= 0 || views_.model(model).symmetric) return;
     const Eigen::Isometry3d& pose = best.pose;
     const Eigen::Vector3d up = table.up.normalized(), z = pose.linear().col(2);
@@ -1463,7 +1481,7 @@ class GlobalRecogniser final : public Recogniser {
     upright.linear() = Eigen::Quaterniond::FromTwoVectors(z, up).toRotationMatrix() * pose.linear();
     upright.translation() = centre - upright.linear() * box_centre;
     const Fit rested =
-        fit(cloud, indices, frame, table, model, upright, s, Eigen::Vector3d::UnitZ());
+        fit(cloud, indices, frame, table, model, surface, upright, s, Eigen::Vector3d::UnitZ());
     log().debug("resting fit: inliers {:.3f}, rms {:.4f} (free {:.4f}), violation {:.3f}",
                 rested.inliers, rested.rms, best.rms, rested.violated);
     if (passes(rested) && rested.rms <= best.rms * (1 + rest_rms_tolerance_)) best = rested;
@@ -1473,8 +1491,8 @@ class GlobalRecogniser final : public Recogniser {
   // free for every model: a "symmetric" fruit is never exactly symmetric (a carambola
   // on its side, a lemon's tips), and a wrong turn would pull its centre sideways.
   Eigen::Isometry3d refine_pose(const Cloud& cloud, const pp::Indices& indices, int model,
-                                const Eigen::Isometry3d& pose, double s, std::size_t points,
-                                int iterations, IcpResult& r,
+                                ModelSurface surface, const Eigen::Isometry3d& pose, double s,
+                                std::size_t points, int iterations, IcpResult& r,
                                 const Eigen::Vector3d& axis = Eigen::Vector3d::Zero()) const {
     const Eigen::Isometry3d inv = pose.inverse();
     Cloud source;
@@ -1488,7 +1506,7 @@ class GlobalRecogniser final : public Recogniser {
     options.iterations = iterations;
     options.max_distance = icp_.max_distance / s;
     options.axis = axis;
-    r = views_.aligner(model).align(source, options);
+    r = views_.aligner(model, surface).align(source, options);
     if (r.inlier_fraction < 0.5) return pose;
     // p_robot = pose * (s * q_init), q_model = D * q_init  =>  pose' = pose * S * D^-1 * S^-1.
     const Eigen::Isometry3d d = r.transform.inverse();
@@ -1529,6 +1547,8 @@ class GlobalRecogniser final : public Recogniser {
   double fallback_max_free_space_ = 0.1;
   double fallback_rescale_ = 0.15;
   bool fallback_refit_ = true;
+  // The surface of the fits of fruit that may lean or lie on others (refit, axis fit).
+  ModelSurface leaning_ = ModelSurface::whole;
   bool axis_fit_ = true;
   bool colour_correction_ = true;
   double colour_prior_ = 1.5;

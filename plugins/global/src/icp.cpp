@@ -99,7 +99,35 @@ std::vector<Eigen::Vector3f> surface_normals(const Cloud::ConstPtr& model) {
   return out;
 }
 
+// with_underside: a mirrored point this near a model point adds nothing (m).
+constexpr float kUndersideGap = 0.003f;
+
 }  // namespace
+
+Cloud::ConstPtr with_underside(const Cloud& model, double bottom) {
+  auto out = std::make_shared<Cloud>(model);
+  float high = -std::numeric_limits<float>::infinity();
+  for (const auto& p : model)
+    if (std::isfinite(p.z)) high = std::max(high, p.z);
+  if (!std::isfinite(bottom) || !(high > bottom)) return out;
+  const auto middle = static_cast<float>(0.5 * (bottom + high));
+  std::vector<float> queries;
+  std::vector<Cloud::PointType> mirrored;
+  for (auto p : model) {
+    if (!std::isfinite(p.z) || p.z <= middle) continue;
+    p.z = 2 * middle - p.z;
+    mirrored.push_back(p);
+    queries.insert(queries.end(), {p.x, p.y, p.z});
+  }
+  perception::PointIndex index(model);
+  std::vector<int> nearest;
+  std::vector<float> d2;
+  index.nearest(queries, nearest, d2, kUndersideGap * kUndersideGap);
+  for (std::size_t k = 0; k < mirrored.size(); ++k)
+    if (nearest[k] < 0) out->push_back(mirrored[k]);
+  out->width = static_cast<std::uint32_t>(out->size()), out->height = 1;
+  return out;
+}
 
 struct ModelAligner::Impl {
   Cloud::ConstPtr model;

@@ -34,6 +34,12 @@ struct IcpResult {
   double cost = 0.0;
 };
 
+// A model built from views above a table has no underside. This is the model with it
+// filled: its points above mid-height (between `bottom`, the table under the model, and
+// its top point) mirrored below it, where no model point lies within 3 mm. Fruit are
+// about as round below as above.
+Cloud::ConstPtr with_underside(const Cloud& model, double bottom);
+
 class ModelAligner {
  public:
   // The nearest-point grids are kept in `cache_dir`/global (empty: not kept).

@@ -125,6 +125,8 @@ Result<ViewLibrary> ViewLibrary::build(scene::ModelLibrary library, const ViewOp
     }
     lib.bottoms_.push_back(bottom);
     lib.aligners_.emplace_back(model.cloud, cache_dir);
+    const Cloud::ConstPtr whole = with_underside(*model.cloud, bottom);
+    lib.whole_.push_back({whole, ModelAligner(whole, cache_dir)});
   }
 
   const std::uint64_t key = cache_key(library, options, measure_options);

@@ -41,6 +41,12 @@ struct Match {
   double distance = 0.0;  // L2 in the embedding
 };
 
+// The surface of a model that a fit uses. Built from views above a table, a model has
+// no underside: right for a fruit resting as in its views, whose underside the table
+// hides. `whole` has it filled (the top mirrored about mid-height): for a fruit that
+// may lean or lie on others and so show some of it.
+enum class ModelSurface { as_built, whole };
+
 class ViewLibrary {
  public:
   ViewLibrary();
@@ -59,7 +65,12 @@ class ViewLibrary {
 
   const scene::ModelLibrary& library() const { return library_; }
   const scene::ObjectModel& model(int index) const { return library_.models[index]; }
-  const ModelAligner& aligner(int index) const { return aligners_[index]; }
+  const Cloud& cloud(int index, ModelSurface surface) const {
+    return surface == ModelSurface::whole ? *whole_[index].cloud : *library_.models[index].cloud;
+  }
+  const ModelAligner& aligner(int index, ModelSurface surface) const {
+    return surface == ModelSurface::whole ? whole_[index].aligner : aligners_[index];
+  }
   double model_bottom(int index) const { return bottoms_[index]; }
   // The smallest flatness of the model's views (infinite when it has none).
   double flattest_view(int index) const { return flattest_[index]; }
@@ -72,6 +83,11 @@ class ViewLibrary {
   std::vector<double> bottoms_;
   std::vector<double> flattest_;
   std::vector<ModelAligner> aligners_;
+  struct Whole {
+    Cloud::ConstPtr cloud;
+    ModelAligner aligner;
+  };
+  std::vector<Whole> whole_;
   std::vector<View> views_;
   MeasureOptions measure_;
   EmbeddingWeights weights_;

@@ -18,6 +18,11 @@
 // A pear of the same scene, under a lemon: the fallback names it but turns it by 150
 // deg, 21 mm off; fitted again from its pose turned about the vertical, it must be
 // placed within 10 mm.
+//
+// A banana of H seed 6014 leaning on an apple, fully in view: the camera sees part of
+// its underside, which the model built from views above a table lacks, so the fit of
+// the model as built slides off it. With the underside filled, the axis fit must place it
+// within 15 mm.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
@@ -163,4 +168,14 @@ TEST_CASE("the fallback's objects are fitted again: a pear it turned half round"
   const double as_found = error_of(frame, pear, ", fallback_refit: false");
   CHECK(refitted < 0.01);
   CHECK(as_found > 0.015);  // the test has teeth: as the fallback placed it, 21 mm off
+}
+
+TEST_CASE("a leaning banana is fitted by the model with its underside filled") {
+  const render::SyntheticScene scene = rendered("H", 6014);
+  const SceneObject& banana = truth_near(scene, "banana", {0.38, -0.21, 0.03});
+  const Frame frame = frame_of(scene, "dataset H, seed 6014");
+  const double filled = error_of(frame, banana, "");
+  const double as_built = error_of(frame, banana, ", fill_underside: false");
+  CHECK(filled < 0.015);
+  CHECK(as_built > 0.02);  // the test has teeth: the model as built names no banana there
 }

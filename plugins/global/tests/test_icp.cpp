@@ -1,6 +1,7 @@
 // The ICP of `global`: a free fit and one turning only about a given axis (an object
 // resting on the table), on the conformance test banana; point to plane against point
-// to point on a sparsely sampled model; the grids kept in and read from the cache folder.
+// to point on a sparsely sampled model; the grids kept in and read from the cache folder;
+// a model's missing underside filled.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
@@ -18,6 +19,7 @@
 using namespace sortcell;
 using sortcell::global::IcpOptions;
 using sortcell::global::ModelAligner;
+using sortcell::global::with_underside;
 
 namespace {
 // Every 7th point of the model (an ellipsoid, round about its x axis) moved by
@@ -28,6 +30,22 @@ Cloud cluster(const Cloud& model, const Eigen::Isometry3d& moved) {
     auto p = model[i];
     p.getVector3fMap() = (moved * p.getVector3fMap().cast<double>()).cast<float>();
     out.push_back(p);
+  }
+  return out;
+}
+
+// A ball of radius 3 cm resting on the table (centre 3 cm up): its points at least
+// `lowest` up, spread evenly over the sphere.
+Cloud ball_above(double lowest) {
+  Cloud out;
+  const int n = 4000;
+  for (int i = 0; i < n; ++i) {
+    const double z = 1 - 2 * (i + 0.5) / n, r = std::sqrt(1 - z * z), a = i * 2.399963;
+    pcl::PointXYZRGBA p;
+    p.getVector3fMap() = Eigen::Vector3f(static_cast<float>(0.03 * r * std::cos(a)),
+                                         static_cast<float>(0.03 * r * std::sin(a)),
+                                         static_cast<float>(0.03 + 0.03 * z));
+    if (p.z >= lowest) out.push_back(p);
   }
   return out;
 }
@@ -161,4 +179,23 @@ TEST_CASE("the nearest-point grids are kept in the cache folder and read back") 
   CHECK(fit().isApprox(built, 0));
   CHECK(contents() == whole);
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("a model without its underside: its top mirrored fills it, nothing else moves") {
+  const Cloud seen = ball_above(0.02);  // as cameras above a table build it
+  const auto whole = with_underside(seen, 0.0);
+  REQUIRE(whole->size() > seen.size());
+  for (std::size_t i = 0; i < seen.size(); ++i)
+    CHECK((*whole)[i].getVector3fMap() == seen[i].getVector3fMap());
+  double lowest = 1, highest = 0, off_surface = 0;
+  for (std::size_t i = seen.size(); i < whole->size(); ++i) {
+    const Eigen::Vector3d p = (*whole)[i].getVector3fMap().cast<double>();
+    lowest = std::min(lowest, p.z()), highest = std::max(highest, p.z());
+    off_surface = std::max(off_surface, std::abs((p - Eigen::Vector3d(0, 0, 0.03)).norm() - 0.03));
+  }
+  CHECK(lowest < 0.001);      // down to the table
+  CHECK(highest < 0.02);      // only where the model had nothing
+  CHECK(off_surface < 1e-4);  // mirrored about the ball's middle: on it within 0.1 mm
+  const Cloud full = ball_above(-1);
+  CHECK(with_underside(full, 0.0)->size() == full.size());  // an underside already there stays
 }
