@@ -936,8 +936,12 @@ class GlobalRecogniser final : public Recogniser {
       // Its rmse is over the points within the pipeline's verify distance: the same
       // residual test as the views' fits, on that shorter reach.
       const double flat = d.support_points ? flatness(*d.support_points) : 1.0;
-      if (!passes(1.0, violation, 0.0) || (fallback_max_rmse_ > 0 && d.rmse > fallback_max_rmse_) ||
-          too_flat(model, flat) || d.colour < fallback_min_colour_) {
+      // Refused by free space alone, the object may be the right fruit at a wrong pose (a
+      // leaning banana): the refit, when it passes, decides.
+      const bool space_refused = !passes(1.0, violation, 0.0);
+      if ((space_refused && !fallback_refit_) ||
+          (fallback_max_rmse_ > 0 && d.rmse > fallback_max_rmse_) || too_flat(model, flat) ||
+          d.colour < fallback_min_colour_) {
         log().debug(
             "fallback's {} refused: free-space violation {:.3f}, rmse {:.4f}, flatness {:.3f}, "
             "colour {:.2f}",
@@ -967,10 +971,12 @@ class GlobalRecogniser final : public Recogniser {
         if (const auto resized =
                 rescaled(cloud, near, frame, table, model, ModelSurface::as_built, d.pose, d.scale))
           take(*resized);
+      bool refit_passed = false;
       if (fallback_refit_)
         if (const auto refit = refitted(cloud, near, frame, table, model, sized.pose, sized.scale))
-          take(*refit);
-      if (fallback_max_free_space_ > 0 && violation > fallback_max_free_space_) {
+          take(*refit), refit_passed = true;
+      if ((space_refused && !refit_passed) ||
+          (fallback_max_free_space_ > 0 && violation > fallback_max_free_space_)) {
         log().debug("fallback's {} refused: free-space violation {:.3f} at its size",
                     views_.model(model).id, violation);
         continue;

@@ -23,6 +23,10 @@
 // its underside, which the model built from views above a table lacks, so the fit of
 // the model as built slides off it. With the underside filled, the axis fit must place it
 // within 15 mm.
+//
+// A pear on a pile of H seed 6019, 12 cm up: the fallback names it 1.04 times the model's
+// size, which contradicts free space; sized again and refitted it passes, and must be
+// placed within 6 mm.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
@@ -178,4 +182,14 @@ TEST_CASE("a leaning banana is fitted by the model with its underside filled") {
   const double as_built = error_of(frame, banana, ", fill_underside: false");
   CHECK(filled < 0.015);
   CHECK(as_built > 0.02);  // the test has teeth: the model as built names no banana there
+}
+
+TEST_CASE("a fallback object free space refuses is kept when its refit passes: a pear") {
+  const render::SyntheticScene scene = rendered("H", 6019);
+  const SceneObject& pear = truth_near(scene, "pear", {0.54, -0.16, 0.12});
+  const Frame frame = frame_of(scene, "dataset H, seed 6019");
+  const double refitted = error_of(frame, pear, "");
+  const double as_found = error_of(frame, pear, ", fallback_refit: false");
+  CHECK(refitted < 0.006);
+  CHECK(as_found > 0.02);  // the test has teeth: as the fallback placed it, it is refused
 }
