@@ -221,7 +221,8 @@ class GlobalRecogniser final : public Recogniser {
                    "each fallback object is fitted again like a views' fit, on the cluster's "
                    "points nearest it, from its pose and that pose turned a quarter and a half "
                    "turn about the vertical (asymmetric models), then stood on the table and "
-                   "shrunk where the camera sees past it"),
+                   "shrunk where the camera sees past it; one the free-space check alone "
+                   "refused is kept when this fit passes"),
         param_bool("fill_underside", true,
                    "the refit of the fallback's objects and the axis fit use each model with "
                    "its underside filled by its top mirrored about mid-height: a model built "
