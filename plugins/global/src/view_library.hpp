@@ -83,7 +83,7 @@ class ViewLibrary {
   std::vector<double> bottoms_;
   std::vector<double> flattest_;
   std::vector<ModelAligner> aligners_;
-  struct Whole {
+  struct Whole {  // a model's ModelSurface::whole and its aligner
     Cloud::ConstPtr cloud;
     ModelAligner aligner;
   };
