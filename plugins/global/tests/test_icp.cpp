@@ -40,6 +40,7 @@ Cloud ball_above(double lowest) {
   Cloud out;
   const int n = 4000;
   for (int i = 0; i < n; ++i) {
+    // A Fibonacci sphere: even heights, each point turned by the golden angle.
     const double z = 1 - 2 * (i + 0.5) / n, r = std::sqrt(1 - z * z), a = i * 2.399963;
     pcl::PointXYZRGBA p;
     p.getVector3fMap() = Eigen::Vector3f(static_cast<float>(0.03 * r * std::cos(a)),
@@ -185,8 +186,9 @@ TEST_CASE("a model without its underside: its top mirrored fills it, nothing els
   const Cloud seen = ball_above(0.02);  // as cameras above a table build it
   const auto whole = with_underside(seen, 0.0);
   REQUIRE(whole->size() > seen.size());
-  for (std::size_t i = 0; i < seen.size(); ++i)
-    CHECK((*whole)[i].getVector3fMap() == seen[i].getVector3fMap());
+  CHECK(std::equal(seen.begin(), seen.end(), whole->begin(), [](const auto& a, const auto& b) {
+    return a.getVector3fMap() == b.getVector3fMap();
+  }));
   double lowest = 1, highest = 0, off_surface = 0;
   for (std::size_t i = seen.size(); i < whole->size(); ++i) {
     const Eigen::Vector3d p = (*whole)[i].getVector3fMap().cast<double>();
