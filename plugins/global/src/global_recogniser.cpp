@@ -213,6 +213,11 @@ class GlobalRecogniser final : public Recogniser {
                      "fallback objects contradicting a larger fraction of free space once their "
                      "size is chosen again are refused (a banana laid over a can); 0 = only "
                      "max_free_space_violation"),
+        param_double("fallback_min_centre_height", 0.25, 0.0, 1.0,
+                     "fallback objects whose centre lies less than this share of their "
+                     "smallest extent above the table are refused: a solid fruit's centre is "
+                     "about half of it up, so such an object would be sunk into the table; "
+                     "0 = off"),
         param_double("fallback_rescale", 0.15, 0.0, 0.5,
                      "the sizes of the fallback's objects (and of the axis fit's) are chosen "
                      "again within this share of their own, in 5 % steps, by the fit and free "
@@ -279,6 +284,7 @@ class GlobalRecogniser final : public Recogniser {
     fallback_max_rmse_ = p.get_double("fallback_max_rmse");
     fallback_min_colour_ = p.get_double("fallback_min_colour");
     fallback_max_free_space_ = p.get_double("fallback_max_free_space");
+    fallback_min_centre_height_ = p.get_double("fallback_min_centre_height");
     fallback_rescale_ = p.get_double("fallback_rescale");
     fallback_refit_ = p.get_bool("fallback_refit");
     leaning_ = p.get_bool("fill_underside") ? ModelSurface::whole : ModelSurface::as_built;
@@ -982,7 +988,15 @@ class GlobalRecogniser final : public Recogniser {
                     views_.model(model).id, violation);
         continue;
       }
-      SceneObject o = sortcell::localfeatures::to_scene_object(sized, views_.model(model));
+      // A strawberry fitted to the rim of a flat red disc sits half in the table.
+      const auto& m = views_.model(model);
+      const double centre_height = table.height(sized.pose * (sized.scale * m.box_centre));
+      if (centre_height < fallback_min_centre_height_ * sized.scale * m.extents.minCoeff()) {
+        log().debug("fallback's {} refused: its centre {:.4f} m above the table, sunk into it",
+                    m.id, centre_height);
+        continue;
+      }
+      SceneObject o = sortcell::localfeatures::to_scene_object(sized, m);
       o.extra["free_space_violation"] = std::to_string(violation);
       o.extra["flatness"] = std::to_string(flat);
       o.extra["colour_agreement"] = std::to_string(d.colour);
@@ -1552,6 +1566,7 @@ class GlobalRecogniser final : public Recogniser {
   double fallback_max_rmse_ = 0.003;
   double fallback_min_colour_ = 0.6;
   double fallback_max_free_space_ = 0.1;
+  double fallback_min_centre_height_ = 0.25;
   double fallback_rescale_ = 0.15;
   bool fallback_refit_ = true;
   // The surface of the fits of fruit that may lean or lie on others (refit, axis fit).

@@ -27,6 +27,9 @@
 // A pear on a pile of H seed 6019, 12 cm up: the fallback names it 1.04 times the model's
 // size, which contradicts free space; sized again and refitted it passes, and must be
 // placed within 6 mm.
+//
+// A flat red disc of H seed 6018 among fruit: the fallback fits a strawberry to its rim,
+// sunk half into the table, and that object must be refused.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
@@ -192,4 +195,22 @@ TEST_CASE("a fallback object free space refuses is kept when its refit passes: a
   const double as_found = error_of(frame, pear, ", fallback_refit: false");
   CHECK(refitted < 0.006);
   CHECK(as_found > 0.02);  // the test has teeth: as the fallback placed it, it is refused
+}
+
+TEST_CASE("a fallback object sunk into the table is refused: a strawberry on a red disc") {
+  const render::SyntheticScene scene = rendered("H", 6018);
+  const SceneObject* disc = nullptr;
+  for (const SceneObject& t : scene.truth.objects)
+    if (t.model == "distractor_disc" && t.colour == "red") disc = &t;
+  REQUIRE(disc != nullptr);
+  const Frame frame = frame_of(scene, "dataset H, seed 6018");
+  // Named objects within 4 cm of the disc's centre (the strawberry lay 3 cm from it).
+  auto named_on_disc = [&](const std::string& extra) {
+    int n = 0;
+    for (const SceneObject& o : recognised(frame, extra))
+      n += (o.pose.translation() - disc->pose.translation()).norm() < 0.04;
+    return n;
+  };
+  CHECK(named_on_disc("") == 0);
+  CHECK(named_on_disc(", fallback_min_centre_height: 0") == 1);  // the test has teeth
 }
