@@ -106,6 +106,18 @@ double error_of(const Frame& frame, const SceneObject& truth, const std::string&
       best = std::min(best, (o.pose.translation() - truth.pose.translation()).norm());
   return best;
 }
+
+// error_of for the truth object `name` near `near` in the frame of `scene` (called
+// `origin`): as configured, and with the parameters `without` that turn a mechanism off.
+struct Errors {
+  double with, without;
+};
+Errors errors_of(const render::SyntheticScene& scene, const std::string& origin,
+                 const std::string& name, const Eigen::Vector3d& near, const std::string& without) {
+  const SceneObject& truth = truth_near(scene, name, near);
+  const Frame frame = frame_of(scene, origin);
+  return {error_of(frame, truth, ""), error_of(frame, truth, without)};
+}
 }  // namespace
 
 TEST_CASE("a pear seen end-on is placed by the search from finer yaws") {
@@ -158,41 +170,29 @@ TEST_CASE("fruit seen through another tone curve are named after the colour corr
 }
 
 TEST_CASE("a fit the camera sees past is shrunk: a banana touching its neighbours") {
-  const render::SyntheticScene& scene = h_6012();
-  const SceneObject& banana = truth_near(scene, "banana", {0.74, -0.18, 0.02});
-  const Frame frame = frame_of(scene, "dataset H, seed 6012");
-  const double shrunk = error_of(frame, banana, "");
-  const double kept = error_of(frame, banana, ", max_overhang: 0");
+  const auto [shrunk, kept] = errors_of(h_6012(), "dataset H, seed 6012", "banana",
+                                        {0.74, -0.18, 0.02}, ", max_overhang: 0");
   CHECK(shrunk < 0.012);
   CHECK(kept > 0.015);  // the test has teeth: at the cluster's size it is 18 mm off
 }
 
 TEST_CASE("the fallback's objects are fitted again: a pear it turned half round") {
-  const render::SyntheticScene& scene = h_6012();
-  const SceneObject& pear = truth_near(scene, "pear", {0.66, -0.13, 0.05});
-  const Frame frame = frame_of(scene, "dataset H, seed 6012");
-  const double refitted = error_of(frame, pear, "");
-  const double as_found = error_of(frame, pear, ", fallback_refit: false");
+  const auto [refitted, as_found] = errors_of(h_6012(), "dataset H, seed 6012", "pear",
+                                              {0.66, -0.13, 0.05}, ", fallback_refit: false");
   CHECK(refitted < 0.01);
   CHECK(as_found > 0.015);  // the test has teeth: as the fallback placed it, 21 mm off
 }
 
 TEST_CASE("a leaning banana is fitted by the model with its underside filled") {
-  const render::SyntheticScene scene = rendered("H", 6014);
-  const SceneObject& banana = truth_near(scene, "banana", {0.38, -0.21, 0.03});
-  const Frame frame = frame_of(scene, "dataset H, seed 6014");
-  const double filled = error_of(frame, banana, "");
-  const double as_built = error_of(frame, banana, ", fill_underside: false");
+  const auto [filled, as_built] = errors_of(rendered("H", 6014), "dataset H, seed 6014", "banana",
+                                            {0.38, -0.21, 0.03}, ", fill_underside: false");
   CHECK(filled < 0.015);
   CHECK(as_built > 0.02);  // the test has teeth: the model as built names no banana there
 }
 
 TEST_CASE("a fallback object free space refuses is kept when its refit passes: a pear") {
-  const render::SyntheticScene scene = rendered("H", 6019);
-  const SceneObject& pear = truth_near(scene, "pear", {0.54, -0.16, 0.12});
-  const Frame frame = frame_of(scene, "dataset H, seed 6019");
-  const double refitted = error_of(frame, pear, "");
-  const double as_found = error_of(frame, pear, ", fallback_refit: false");
+  const auto [refitted, as_found] = errors_of(rendered("H", 6019), "dataset H, seed 6019", "pear",
+                                              {0.54, -0.16, 0.12}, ", fallback_refit: false");
   CHECK(refitted < 0.006);
   CHECK(as_found > 0.02);  // the test has teeth: as the fallback placed it, it is refused
 }
