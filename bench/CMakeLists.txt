@@ -24,6 +24,7 @@ if(SORTCELL_BUILD_TESTS)
   set_tests_properties(bench.recognition_image PROPERTIES LABELS unit)
 
   add_test(NAME bench.tools COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/bench_tools_test.sh
-           $<TARGET_FILE:sortcell-bench-recognition> ${PROJECT_SOURCE_DIR}/../shared/data)
+           $<TARGET_FILE:sortcell-bench-recognition> ${PROJECT_SOURCE_DIR}/../shared/data
+           ${PROJECT_SOURCE_DIR}/configs/milk_scene.yaml)
   set_tests_properties(bench.tools PROPERTIES LABELS unit)
 endif()

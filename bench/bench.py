@@ -31,6 +31,8 @@ DATA = os.path.join(os.path.dirname(ROOT), "shared", "data")
 CONFIGS = os.path.join(ROOT, "configs")
 PIPELINES = ["global", "cshot", "fpfh", "pcl-baseline", "open3d"]
 OURS = ["global", "cshot", "fpfh"]
+# Scaling points are timed after an untimed pass over their scenes (first-use work apart).
+WARM_UP = ["--warm-up"]
 
 
 def log(msg):
@@ -281,7 +283,8 @@ class Bench:
             self.objects_sets[k] = dirs
             for p in OURS:
                 log(f"scaling: {k} objects, {p}")
-                self.ours(p, self.fruit_config(p), f"objects-{k}", dirs, process=False)
+                self.ours(p, self.fruit_config(p), f"objects-{k}", dirs, extra=WARM_UP,
+                          process=False)
         d_scenes = self.sets["D"][: self.n_scaling]
         for n in [5, 10, 20, 50] if "library" in parts else []:
             lib = os.path.join(self.tmp, "libraries", f"lib{n}")
@@ -290,12 +293,12 @@ class Bench:
             for p in ["global", "cshot"]:
                 log(f"scaling: library of {n}, {p}")
                 cfg = self.config(self.fruit_config(p), f"lib{n}_{p}", {"models": lib})
-                self.ours(p, cfg, f"library-{n}", d_scenes, process=False)
+                self.ours(p, cfg, f"library-{n}", d_scenes, extra=WARM_UP, process=False)
         for stride in [1, 2, 3, 4] if "density" in parts else []:
             for p in OURS:
                 log(f"scaling: density 1/{stride}^2, {p}")
                 self.ours(p, self.fruit_config(p), f"density-{stride}", d_scenes, stride=stride,
-                          process=False)
+                          extra=WARM_UP, process=False)
 
     # ----------------------------------------------------------------- images
     def images(self):
@@ -753,7 +756,11 @@ def write_report(b, rows, args):
     # Scaling
     w("## Scaling\n")
     w("Median process CPU time of the pipeline's work per scene (the wall times of this run "
-      "are dominated by the machine's load); the exponent b is fitted in log-log.\n")
+      "are dominated by the machine's load); the exponent b is fitted in log-log. Each point's "
+      "scenes are recognised once, untimed, before the timed pass (`--warm-up`): what a "
+      "recogniser builds on first meeting a model (`global`'s nearest-point grids) is "
+      "start-up work, and would otherwise be timed with whichever scenes "
+      "meet that model first.\n")
     growth = {}
     w("### Objects per scene\n")
     w("| pipeline | " + " | ".join(f"{k} objects" for k in [1, 3, 5, 7, 10, 15]) +

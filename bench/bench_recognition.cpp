@@ -1,11 +1,12 @@
 // sortcell-bench-recognition: the measuring half of bench/recognition.
 //
 //   recognise --config CFG --pipeline NAME --set NAME --out FILE.jsonl [--stride K]
-//             [--maps DIR] [--segmentation] SCENE_DIR...
+//             [--maps DIR] [--segmentation] [--warm-up] SCENE_DIR...
 //       runs the cell's recogniser on each scene folder (scene.pcd, camera.yaml,
 //       truth.xml) in one process and appends one JSON line per scene: load, pipeline
 //       and map-writing times, per-stage times and the score against truth.xml (also
 //       "seen": counting only the objects seen at least 10 %, truth.xml's `visible`).
+//       --warm-up recognises every scene once, untimed, before the timed pass.
 //   score --pipeline NAME --set NAME --out FILE.jsonl [--segmentation] --input LIST.tsv
 //       scores maps made by another pipeline (lines: scene_dir, map.xml, pipeline_ms,
 //       process_ms), so every pipeline is scored by the same code.
@@ -159,8 +160,28 @@ Result<json> scores(const Common& c, const SemanticMap& found, const fs::path& s
   return out;
 }
 
+// A scene folder's frame (its camera.yaml, else the cell's camera), thinned to every
+// stride-th row and column; `load_ms` is the reading alone.
+Result<Frame> load_frame(const fs::path& dir, const Camera& cell_camera, int stride,
+                         double& load_ms) {
+  const auto t_load = Clock::now();
+  Frame frame;
+  frame.camera = cell_camera;
+  if (fs::exists(dir / "camera.yaml")) {
+    auto camera = scene::read_camera_yaml(dir / "camera.yaml");
+    if (!camera) return camera.error();
+    frame.camera = *camera;
+  }
+  auto cloud = scene::load_cloud(dir / "scene.pcd");
+  if (!cloud) return cloud.error();
+  frame.cloud = *cloud;
+  frame.origin = (dir / "scene.pcd").string();
+  load_ms = ms_since(t_load);
+  return thin_out(frame, stride);
+}
+
 int recognise(const Common& c, const std::string& config_path, int stride, const std::string& maps,
-              const std::vector<std::string>& scenes) {
+              bool warm_up, const std::vector<std::string>& scenes) {
   const auto t_start = Clock::now();
   auto config = kernel::load_cell_config(config_path);
   if (!config) return fail(config.message());
@@ -173,22 +194,23 @@ int recognise(const Common& c, const std::string& config_path, int stride, const
   if (!out) return fail(c.out + ": cannot open for appending");
   if (!maps.empty()) fs::create_directories(maps);
 
+  const Camera& cell_camera = (*cell)->geometry().camera;
+  double load_ms = 0;
+  // Work a recogniser does on first meeting a model (global's lookup grids) is start-up,
+  // not the per-scene cost a scaling curve compares: done here, untimed.
+  if (warm_up)
+    for (const auto& dir : scenes) {
+      auto frame = load_frame(dir, cell_camera, stride, load_ms);
+      if (!frame) return fail(frame.message());
+      if (auto result = (*recogniser)->recognise(*frame); !result)
+        return fail(frame->origin + ": " + result.message());
+    }
+
   for (std::size_t i = 0; i < scenes.size(); ++i) {
     const fs::path dir = scenes[i];
-    const auto t_load = Clock::now();
-    Frame frame;
-    frame.camera = (*cell)->geometry().camera;
-    if (fs::exists(dir / "camera.yaml")) {
-      auto camera = scene::read_camera_yaml(dir / "camera.yaml");
-      if (!camera) return fail(camera.message());
-      frame.camera = *camera;
-    }
-    auto cloud = scene::load_cloud(dir / "scene.pcd");
-    if (!cloud) return fail(cloud.message());
-    frame.cloud = *cloud;
-    frame.origin = (dir / "scene.pcd").string();
-    const double load_ms = ms_since(t_load);
-    frame = thin_out(frame, stride);
+    auto loaded = load_frame(dir, cell_camera, stride, load_ms);
+    if (!loaded) return fail(loaded.message());
+    const Frame frame = std::move(*loaded);
     const std::size_t points = frame.cloud->size();
 
     const auto t0 = Clock::now();
@@ -219,6 +241,7 @@ int recognise(const Common& c, const std::string& config_path, int stride, const
                  {"scene", dir.string()},
                  {"points", points},
                  {"stride", stride},
+                 {"warm_up", warm_up},
                  {"load_ms", load_ms},
                  {"pipeline_ms", pipeline_ms},
                  {"cpu_ms", cpu_ms},
@@ -336,6 +359,7 @@ int main(int argc, char** argv) {
   Common c;
   std::string config, maps, input, pcd, out_dir, from;
   int stride = 1, count = 10;
+  bool warm_up = false;
   std::vector<std::string> scenes;
   const auto common = [&c](CLI::App* cmd) {
     cmd->add_option("--pipeline", c.pipeline, "Pipeline name for the results")->required();
@@ -349,6 +373,7 @@ int main(int argc, char** argv) {
   rec->add_option("--config", config, "Cell config")->required()->check(CLI::ExistingFile);
   rec->add_option("--stride", stride, "Keep every K-th row and column")->check(CLI::Range(1, 16));
   rec->add_option("--maps", maps, "Write each recognised map here");
+  rec->add_flag("--warm-up", warm_up, "Recognise every scene once, untimed, before the timed pass");
   rec->add_option("SCENE_DIR", scenes, "Scene folders")->required()->check(CLI::ExistingDirectory);
   auto* sc = app.add_subcommand("score", "Score maps made by another pipeline");
   common(sc);
@@ -363,7 +388,7 @@ int main(int argc, char** argv) {
   var->add_option("--count", count, "Models")->check(CLI::Range(1, 1000));
   var->add_option("--out", out_dir, "Library folder to write")->required();
   CLI11_PARSE(app, argc, argv);
-  if (rec->parsed()) return recognise(c, config, stride, maps, scenes);
+  if (rec->parsed()) return recognise(c, config, stride, maps, warm_up, scenes);
   if (sc->parsed()) return score_list(c, input);
   if (osd->parsed()) return osd_truth(pcd, out_dir);
   return variants(from, count, out_dir);

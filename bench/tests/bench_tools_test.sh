@@ -1,6 +1,6 @@
 #!/bin/sh
-# sortcell-bench-recognition's osd-truth and score modes on a real OSD scene.
-# $1: the executable, $2: the shared data folder.
+# sortcell-bench-recognition's osd-truth, score and recognise modes on a real OSD scene.
+# $1: the executable, $2: the shared data folder, $3: a cell config (the milk scene's).
 set -eu
 exe="$1"
 scene="$2/osd_mosd/test31.pcd"
@@ -33,4 +33,9 @@ if "$exe" score --pipeline p --set OSD --out "$tmp/r2.jsonl" --input "$tmp/bad.t
   exit 1
 fi
 grep -q "bad.tsv:1:1: expected" "$tmp/err"
+# The warm-up pass is untimed: one line per scene, from the timed pass alone.
+"$exe" recognise --warm-up --segmentation --config "$3" --pipeline p --set OSD \
+  --out "$tmp/w.jsonl" "$tmp/s" "$tmp/s" 2> /dev/null
+[ "$(wc -l < "$tmp/w.jsonl")" -eq 2 ]
+[ "$(grep -c '"warm_up":true' "$tmp/w.jsonl")" -eq 2 ]
 echo ok
