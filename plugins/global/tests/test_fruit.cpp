@@ -30,9 +30,15 @@
 //
 // A flat red disc of H seed 6018 among fruit: the fallback fits a strawberry to its rim,
 // sunk half into the table, and that object must be refused.
+//
+// Big and small red and green apples and carambolas (the renderer's 1.2 and 0.8 times the
+// model) beside an apple of the model's size, apart on the table: each must be named with
+// its colour and size class.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <array>
 #include <filesystem>
 
 #include "sortcell/conformance/environment.hpp"
@@ -40,6 +46,7 @@
 #include "sortcell/perception/colour.hpp"
 #include "sortcell/recogniser.hpp"
 #include "sortcell/render/scene.hpp"
+#include "sortcell/scene/world.hpp"
 
 namespace fs = std::filesystem;
 using namespace sortcell;
@@ -213,4 +220,39 @@ TEST_CASE("a fallback object sunk into the table is refused: a strawberry on a r
   };
   CHECK(named_on_disc("") == 0);
   CHECK(named_on_disc(", fallback_min_centre_height: 0") == 1);  // the test has teeth
+}
+
+TEST_CASE("big and small apples, red and green apples and carambolas are told apart") {
+  scene::WorldSpec spec;
+  for (const auto& [name, colour, size] :
+       std::vector<std::array<std::string, 3>>{{"apple", "red", "big"},
+                                               {"apple", "red", "small"},
+                                               {"apple", "green", "big"},
+                                               {"apple", "green", "small"},
+                                               {"carambola", "", "big"},
+                                               {"carambola", "", "small"},
+                                               {"apple", "red", ""}}) {
+    scene::WorldObjectSpec o;
+    o.name = name, o.colour = colour, o.size = size;
+    spec.objects.push_back(o);
+  }
+  auto catalogue = render::ModelCatalogue::open_default();
+  REQUIRE(catalogue.ok());
+  for (const std::uint64_t seed : {1, 2, 3}) {
+    auto scene = render::synthesise(spec, render::default_cell(), seed, **catalogue, {}, {});
+    REQUIRE(scene.ok());
+    const auto found = recognised(frame_of(*scene, "sizes"), "");
+    int sized = 0;
+    for (const SceneObject& t : scene->truth.objects) {
+      if (t.category != "fruit") continue;
+      sized += !t.size_class.empty();
+      const bool named = std::any_of(found.begin(), found.end(), [&](const SceneObject& o) {
+        return o.name == t.name && o.colour == t.colour && o.size_class == t.size_class &&
+               (o.pose.translation() - t.pose.translation()).norm() < 0.02;
+      });
+      CHECK_MESSAGE(named, "seed " << seed << ": " << t.size_class << " " << t.colour << " "
+                                   << t.name << " not named so");
+    }
+    CHECK(sized == 6);
+  }
 }
