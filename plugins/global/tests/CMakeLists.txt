@@ -27,5 +27,6 @@ sortcell_add_contract_test(global_fruit_test PLUGIN sortcell_plugin_global
   SOURCES test_fruit.cpp
   LIBRARIES sortcell::render sortcell::perception)
 target_compile_definitions(global_fruit_test PRIVATE
-  SORTCELL_CONFIGS="${CMAKE_SOURCE_DIR}/configs")
+  SORTCELL_CONFIGS="${CMAKE_SOURCE_DIR}/configs"
+  SORTCELL_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
 sortcell_target_defaults(global_fruit_test)

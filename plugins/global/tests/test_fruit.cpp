@@ -32,13 +32,12 @@
 // sunk half into the table, and that object must be refused.
 //
 // Big and small red and green apples and carambolas (the renderer's 1.2 and 0.8 times the
-// model) beside an apple of the model's size, apart on the table: each must be named with
-// its colour and size class.
+// model) beside an apple of the model's size, apart on the table (examples/sizes_world.yaml):
+// each must be named with its colour and size class.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
 #include <algorithm>
-#include <array>
 #include <filesystem>
 
 #include "sortcell/conformance/environment.hpp"
@@ -223,23 +222,12 @@ TEST_CASE("a fallback object sunk into the table is refused: a strawberry on a r
 }
 
 TEST_CASE("big and small apples, red and green apples and carambolas are told apart") {
-  scene::WorldSpec spec;
-  for (const auto& [name, colour, size] :
-       std::vector<std::array<std::string, 3>>{{"apple", "red", "big"},
-                                               {"apple", "red", "small"},
-                                               {"apple", "green", "big"},
-                                               {"apple", "green", "small"},
-                                               {"carambola", "", "big"},
-                                               {"carambola", "", "small"},
-                                               {"apple", "red", ""}}) {
-    scene::WorldObjectSpec o;
-    o.name = name, o.colour = colour, o.size = size;
-    spec.objects.push_back(o);
-  }
+  auto spec = scene::read_world_spec(fs::path(SORTCELL_EXAMPLES) / "sizes_world.yaml");
+  REQUIRE_MESSAGE(spec.ok(), (spec.ok() ? "" : spec.message()));
   auto catalogue = render::ModelCatalogue::open_default();
   REQUIRE(catalogue.ok());
   for (const std::uint64_t seed : {1, 2, 3}) {
-    auto scene = render::synthesise(spec, render::default_cell(), seed, **catalogue, {}, {});
+    auto scene = render::synthesise(*spec, render::default_cell(), seed, **catalogue, {}, {});
     REQUIRE(scene.ok());
     const auto found = recognised(frame_of(*scene, "sizes"), "");
     int sized = 0;
