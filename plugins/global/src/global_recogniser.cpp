@@ -222,6 +222,10 @@ class GlobalRecogniser final : public Recogniser {
                      "the sizes of the fallback's objects (and of the axis fit's) are chosen "
                      "again within this share of their own, in 5 % steps, by the fit and free "
                      "space (the fallback's ICP cannot shrink a model too large); 0 = keep"),
+        param_double("fallback_second_rescale", 0.1, 0.0, 0.5,
+                     "after a passing refit, each fallback object's points are taken again from "
+                     "where the refit put it and its size chosen once more within this share "
+                     "(5 % steps), then refitted; kept when that refit passes; 0 = one round"),
         param_bool("fallback_refit", true,
                    "each fallback object is fitted again like a views' fit, on the cluster's "
                    "points nearest it, from its pose and that pose turned a quarter and a half "
@@ -287,6 +291,7 @@ class GlobalRecogniser final : public Recogniser {
     fallback_min_centre_height_ = p.get_double("fallback_min_centre_height");
     fallback_rescale_ = p.get_double("fallback_rescale");
     fallback_refit_ = p.get_bool("fallback_refit");
+    fallback_second_rescale_ = p.get_double("fallback_second_rescale");
     leaning_ = p.get_bool("fill_underside") ? ModelSurface::whole : ModelSurface::as_built;
     axis_fit_ = p.get_bool("axis_fit");
     colour_correction_ = p.get_bool("colour_correction");
@@ -846,8 +851,8 @@ class GlobalRecogniser final : public Recogniser {
     Fit f = fit(cloud, c.indices, frame, table, best->model, leaning_, best->pose, best->s);
     // The length misses what the table cut off the lower end: the size as the fallback's.
     if (fallback_rescale_ > 0)
-      if (const auto resized =
-              rescaled(cloud, c.indices, frame, table, best->model, leaning_, f.pose, best->s))
+      if (const auto resized = rescaled(cloud, c.indices, frame, table, best->model, leaning_,
+                                        f.pose, best->s, fallback_rescale_))
         f = resized->fit, best->s = resized->scale;
     const double covered = seen_surface(frame, best->model, leaning_, f.pose, best->s).covered;
     log().debug(
@@ -930,11 +935,9 @@ class GlobalRecogniser final : public Recogniser {
     // its neighbour's points.
     std::vector<std::vector<float>> dist2;
     if (fallback_rescale_ > 0 || fallback_refit_)
-      for (const auto& d : out->detections) {
+      for (const auto& d : out->detections)
         dist2.push_back(
-            squared_distances(cloud, c.indices, {static_cast<int>(d.model), d.pose, d.scale}));
-        for (float& x : dist2.back()) x *= static_cast<float>(d.scale * d.scale);
-      }
+            squared_distances_m(cloud, c.indices, {static_cast<int>(d.model), d.pose, d.scale}));
     std::vector<SceneObject> objects;
     for (std::size_t i = 0; i < out->detections.size(); ++i) {
       const auto& d = out->detections[i];
@@ -955,18 +958,8 @@ class GlobalRecogniser final : public Recogniser {
             views_.model(model).id, violation, d.rmse, flat, d.colour);
         continue;
       }
-      // The cluster's points within `explain_distance` of this object and no nearer
-      // another.
-      pp::Indices near;
-      if (!dist2.empty()) {
-        const float max2 = static_cast<float>(explain_distance_ * explain_distance_);
-        for (std::size_t k = 0; k < c.indices.size(); ++k) {
-          const float own = dist2[i][k];
-          bool nearest = own <= max2;
-          for (std::size_t j = 0; j < dist2.size() && nearest; ++j) nearest = dist2[j][k] >= own;
-          if (nearest) near.push_back(c.indices[k]);
-        }
-      }
+      const pp::Indices near =
+          dist2.empty() ? pp::Indices{} : nearest_to(c.indices, dist2, i, dist2[i]);
       // The fallback's similarity ICP pulls the model only towards the points it sees, so
       // a model too large is never shrunk: its size is chosen again by free space, on the
       // points near it.
@@ -975,13 +968,28 @@ class GlobalRecogniser final : public Recogniser {
         sized.pose = r.fit.pose, sized.scale = r.scale, violation = r.fit.violated;
       };
       if (fallback_rescale_ > 0)
-        if (const auto resized =
-                rescaled(cloud, near, frame, table, model, ModelSurface::as_built, d.pose, d.scale))
+        if (const auto resized = rescaled(cloud, near, frame, table, model, ModelSurface::as_built,
+                                          d.pose, d.scale, fallback_rescale_))
           take(*resized);
       bool refit_passed = false;
       if (fallback_refit_)
         if (const auto refit = refitted(cloud, near, frame, table, model, sized.pose, sized.scale))
           take(*refit), refit_passed = true;
+      // Points taken near the fallback's pose stop short of the ends of a fruit it placed
+      // off or too small: they are taken again from where the refit put it, and the object
+      // is sized and refitted once more on them, kept when that refit passes.
+      if (refit_passed && fallback_second_rescale_ > 0) {
+        const pp::Indices again =
+            nearest_to(c.indices, dist2, i,
+                       squared_distances_m(cloud, c.indices, {model, sized.pose, sized.scale}));
+        SizedFit start{{sized.pose}, sized.scale};
+        if (const auto resized = rescaled(cloud, again, frame, table, model, ModelSurface::as_built,
+                                          sized.pose, sized.scale, fallback_second_rescale_))
+          start = *resized;
+        if (const auto refit =
+                refitted(cloud, again, frame, table, model, start.fit.pose, start.scale))
+          take(*refit);
+      }
       if ((space_refused && !refit_passed) ||
           (fallback_max_free_space_ > 0 && violation > fallback_max_free_space_)) {
         log().debug("fallback's {} refused: free-space violation {:.3f} at its size",
@@ -1066,6 +1074,29 @@ class GlobalRecogniser final : public Recogniser {
       queries.insert(queries.end(), {q.x(), q.y(), q.z()});
     }
     return views_.aligner(p.model, ModelSurface::as_built).squared_distances(std::move(queries));
+  }
+
+  // The same in m^2.
+  std::vector<float> squared_distances_m(const Cloud& cloud, const pp::Indices& indices,
+                                         const Placement& p) const {
+    std::vector<float> dist2 = squared_distances(cloud, indices, p);
+    for (float& x : dist2) x *= static_cast<float>(p.scale * p.scale);
+    return dist2;
+  }
+
+  // The points of `indices` within `explain_distance` of detection i, whose squared
+  // distances (m^2) are `own`, and no nearer another detection (`dist2`).
+  pp::Indices nearest_to(const pp::Indices& indices, const std::vector<std::vector<float>>& dist2,
+                         std::size_t i, const std::vector<float>& own) const {
+    const float max2 = static_cast<float>(explain_distance_ * explain_distance_);
+    pp::Indices near;
+    for (std::size_t k = 0; k < indices.size(); ++k) {
+      bool nearest = own[k] <= max2;
+      for (std::size_t j = 0; j < dist2.size() && nearest; ++j)
+        nearest = j == i || dist2[j][k] >= own[k];
+      if (nearest) near.push_back(indices[k]);
+    }
+    return near;
   }
 
   // Two solid objects cannot share space: a named object whose centre lies inside an
@@ -1207,18 +1238,18 @@ class GlobalRecogniser final : public Recogniser {
 
   // A fit's size from free space: a model too large overhangs where the camera sees
   // past it, one too small leaves the ends of its points unexplained. Sizes within
-  // `fallback_rescale` of s in steps of 5 % (the box centre kept) are screened like the
-  // ICP starts and the best is refined: that fit, when it is at another size and passes.
+  // `reach` of s in steps of 5 % (the box centre kept) are screened like the ICP starts
+  // and the best is refined: that fit, when it is at another size and passes.
   struct SizedFit {
     Fit fit;
     double scale = 1.0;
   };
   std::optional<SizedFit> rescaled(const Cloud& cloud, const pp::Indices& indices,
                                    const Frame& frame, const TableFrame& table, int model,
-                                   ModelSurface surface, const Eigen::Isometry3d& fitted,
-                                   double s) const {
+                                   ModelSurface surface, const Eigen::Isometry3d& fitted, double s,
+                                   double reach) const {
     if (static_cast<int>(indices.size()) < cluster_.min_size) return std::nullopt;
-    const int steps = static_cast<int>(std::lround(fallback_rescale_ / kSizeStep));
+    const int steps = static_cast<int>(std::lround(reach / kSizeStep));
     double best_cost = std::numeric_limits<double>::infinity(), best_scale = s;
     Eigen::Isometry3d best_screened, pose;
     for (int k = -steps; k <= steps; ++k) {
@@ -1568,6 +1599,7 @@ class GlobalRecogniser final : public Recogniser {
   double fallback_max_free_space_ = 0.1;
   double fallback_min_centre_height_ = 0.25;
   double fallback_rescale_ = 0.15;
+  double fallback_second_rescale_ = 0.1;
   bool fallback_refit_ = true;
   // The surface of the fits of fruit that may lean or lie on others (refit, axis fit).
   ModelSurface leaning_ = ModelSurface::whole;

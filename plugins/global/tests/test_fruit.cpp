@@ -19,6 +19,10 @@
 // deg, 21 mm off; fitted again from its pose turned about the vertical, it must be
 // placed within 10 mm.
 //
+// A banana of the same scene, fully in view, that the fallback places 1 cm off: the points
+// near its pose stop short of one end. Taken again from where the refit put it, and the
+// banana sized and refitted on them, it must be placed within 6 mm.
+//
 // A banana of H seed 6014 leaning on an apple, fully in view: the camera sees part of
 // its underside, which the model built from views above a table lacks, so the fit of
 // the model as built slides off it. With the underside filled, the axis fit must place it
@@ -187,6 +191,13 @@ TEST_CASE("the fallback's objects are fitted again: a pear it turned half round"
                                               {0.66, -0.13, 0.05}, ", fallback_refit: false");
   CHECK(refitted < 0.01);
   CHECK(as_found > 0.015);  // the test has teeth: as the fallback placed it, 21 mm off
+}
+
+TEST_CASE("a fallback object is sized again on the points near its refit: a banana") {
+  const auto [again, once] = errors_of(h_6012(), "dataset H, seed 6012", "banana",
+                                       {0.615, 0.127, 0.038}, ", fallback_second_rescale: 0");
+  CHECK(again < 0.006);
+  CHECK(once > 0.008);  // the test has teeth: sized once, on the points near the fallback's pose
 }
 
 TEST_CASE("a leaning banana is fitted by the model with its underside filled") {
