@@ -286,6 +286,7 @@ class Bench:
                 self.ours(p, self.fruit_config(p), f"objects-{k}", dirs, extra=WARM_UP,
                           process=False)
         d_scenes = self.sets["D"][: self.n_scaling]
+        lib_scenes = self.smallest_library_scenes(data, 5) if "library" in parts else []
         for n in [5, 10, 20, 50] if "library" in parts else []:
             lib = os.path.join(self.tmp, "libraries", f"lib{n}")
             run([self.rec_exe, "variants", "--from", os.path.join(CONFIGS, "models", "fruit"),
@@ -293,12 +294,33 @@ class Bench:
             for p in ["global", "cshot"]:
                 log(f"scaling: library of {n}, {p}")
                 cfg = self.config(self.fruit_config(p), f"lib{n}_{p}", {"models": lib})
-                self.ours(p, cfg, f"library-{n}", d_scenes, extra=WARM_UP, process=False)
+                self.ours(p, cfg, f"library-{n}", lib_scenes, extra=WARM_UP, process=False)
         for stride in [1, 2, 3, 4] if "density" in parts else []:
             for p in OURS:
                 log(f"scaling: density 1/{stride}^2, {p}")
                 self.ours(p, self.fruit_config(p), f"density-{stride}", d_scenes, stride=stride,
                           extra=WARM_UP, process=False)
+
+    def smallest_library_scenes(self, data, n):
+        """Scenes of 7 fruit drawn only from the models a library of n holds (the first n of
+        the fruit library, as `variants` takes them), so that every library of the curve
+        can name every fruit and only its size differs."""
+        fruit = os.path.join(CONFIGS, "models", "fruit")
+        objects = []
+        for d in sorted(e for e in os.listdir(fruit) if os.path.isdir(os.path.join(fruit, e)))[:n]:
+            with open(os.path.join(fruit, d, "model.yaml")) as f:
+                m = yaml.safe_load(f)
+            objects.append({"name": m["name"], "colour": m["colour"]})
+        os.makedirs(data, exist_ok=True)
+        world = os.path.join(data, f"library{n}_world.yaml")
+        with open(world, "w") as f:
+            yaml.safe_dump({"objects": [objects[i % len(objects)] for i in range(7)]}, f)
+        scenes = []
+        for seed in range(1, self.n_scaling + 1):
+            d = os.path.join(data, f"library{n}", f"scene_{seed}")
+            run([self.sortcell, "synth", "--world", world, "--seed", str(seed), "--out", d])
+            scenes.append(d)
+        return scenes
 
     # ----------------------------------------------------------------- images
     def images(self):
@@ -781,7 +803,9 @@ def write_report(b, rows, args):
     w("### Model-library size\n")
     w("Libraries of 5, 10, 20, 50 models: the 10 fruit models, then copies scaled by 0.7-1.3 "
       "with colour channels swapped (`sortcell-bench-recognition variants`); no procedural "
-      "shapes. Scenes: the first set-D scenes. Start-up (model views, descriptors) is excluded.\n")
+      "shapes. Scenes: 7 fruit apart, drawn only from the 5 models the smallest library holds, "
+      "so that every library can name every fruit. Start-up (model views, descriptors) is "
+      "excluded.\n")
     w("| pipeline | 5 | 10 | 20 | 50 | fit time ~ n^b | growth |")
     w("|---|---|---|---|---|---|---|")
     for p in ["global", "cshot"]:
