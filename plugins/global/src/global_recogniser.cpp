@@ -225,7 +225,8 @@ class GlobalRecogniser final : public Recogniser {
         param_double("fallback_second_rescale", 0.1, 0.0, 0.5,
                      "after a passing refit, each fallback object's points are taken again from "
                      "where the refit put it and its size chosen once more within this share "
-                     "(5 % steps), then refitted; kept when that refit passes; 0 = one round"),
+                     "(5 % steps), then refitted; kept when that refit passes; 0 (or "
+                     "fallback_rescale 0) = one round"),
         param_bool("fallback_refit", true,
                    "each fallback object is fitted again like a views' fit, on the cluster's "
                    "points nearest it, from its pose and that pose turned a quarter and a half "
@@ -978,7 +979,7 @@ class GlobalRecogniser final : public Recogniser {
       // Points taken near the fallback's pose stop short of the ends of a fruit it placed
       // off or too small: they are taken again from where the refit put it, and the object
       // is sized and refitted once more on them, kept when that refit passes.
-      if (refit_passed && fallback_second_rescale_ > 0) {
+      if (refit_passed && fallback_rescale_ > 0 && fallback_second_rescale_ > 0) {
         const pp::Indices again =
             nearest_to(c.indices, dist2, i,
                        squared_distances_m(cloud, c.indices, {model, sized.pose, sized.scale}));
