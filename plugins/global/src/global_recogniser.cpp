@@ -6,9 +6,11 @@
 // explains (a pile) goes to the local-feature pipeline of core/localfeatures.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <thread>
 #include <unordered_set>
@@ -52,6 +54,13 @@ constexpr double kAxisMinCoverage = 0.5;
 constexpr double kShrunkRmsTolerance = 1.1;
 // Sizes are chosen again in steps of this share of the fit's.
 constexpr double kSizeStep = 0.05;
+// fit_from_seeds fits each model's kSeedFitsPerModel best-screened starts; it refuses
+// a fit the camera sees less than kSeedMinCoverage of. Its outline goes on where a
+// neighbouring pixel lies within kSeedStep in depth and kSeedChromaStep in chromaticity.
+constexpr int kSeedFitsPerModel = 2;
+constexpr double kSeedMinCoverage = 0.35;
+constexpr double kSeedStep = 0.006;
+constexpr double kSeedChromaStep = 0.05;
 
 // `pose` turned by `angle` about the line through `centre` along `axis`.
 Eigen::Isometry3d turned(const Eigen::Isometry3d& pose, const Eigen::Vector3d& centre,
@@ -250,6 +259,15 @@ class GlobalRecogniser final : public Recogniser {
                    "of its colour along its principal axis, however tilted (checked strictly: "
                    "almost no free space contradicted, most of the model's visible surface "
                    "seen)"),
+        param_double("seed_spacing", 0.02, 0.0, 0.1,
+                     "a cluster the fallback and the axis fit name nothing in is fitted by the "
+                     "models of its colour (but the elongated ones) started at seeds this far "
+                     "apart over it (m); 0 = off"),
+        param_double("seed_max_continued", 0.05, 0.0, 1.0,
+                     "a seeded fit whose outline the surface goes on past (a neighbouring pixel "
+                     "within 6 mm in depth and of its colour) on more than this share is "
+                     "refused: a fruit model fitted to a patch of a can, a mug or a larger "
+                     "fruit; 1 = no check"),
         param_int("explain_rounds", 1, 0, 4,
                   "after the fallback named objects in a cluster, its points no object explains "
                   "are clustered and recognised again (views, then fallback) this many times; 0 = "
@@ -295,6 +313,8 @@ class GlobalRecogniser final : public Recogniser {
     fallback_second_rescale_ = p.get_double("fallback_second_rescale");
     leaning_ = p.get_bool("fill_underside") ? ModelSurface::whole : ModelSurface::as_built;
     axis_fit_ = p.get_bool("axis_fit");
+    seed_spacing_ = p.get_double("seed_spacing");
+    seed_max_continued_ = p.get_double("seed_max_continued");
     colour_correction_ = p.get_bool("colour_correction");
     colour_prior_ = p.get_double("colour_correction_prior");
     explain_distance_ = p.get_double("explain_distance");
@@ -875,6 +895,139 @@ class GlobalRecogniser final : public Recogniser {
     return o;
   }
 
+  // A cluster the fallback names nothing in (a smooth lemon against a box, half a
+  // carambola in a pile: too few local features for it). Seeds are spread over the
+  // cluster, `seed_spacing` apart; each model of the colour seen around a seed (but the
+  // elongated ones, whose axis a seed does not give: the axis fit's) is started there,
+  // its centre pushed from the seed away from the camera by half its middle extent,
+  // resting at four yaws (two when symmetric), and screened on the cluster's points
+  // around it. Each model's best-screened starts are fitted and sized like the
+  // fallback's objects, and of those that pass, the one that explains the most points
+  // wins (a lemon fits a patch of a peach about as well as the peach does, but explains
+  // less of it). Evidence this weak must also pass the axis fit's free-space bound, the
+  // fit's own points must cover kSeedMinCoverage of the surface the model turns to the
+  // camera (a lemon fitted to a carambola's fringe has that surface seen, but on the
+  // carambola's points), and its outline must end (continued_share): a fruit model
+  // fitted to a patch of a can, a mug or a larger fruit has that surface going on past
+  // it. At most one object: what it leaves is clustered and recognised again.
+  std::optional<SceneObject> fit_from_seeds(const Cloud& cloud, const Candidate& c,
+                                            const TableFrame& table, const Frame& frame,
+                                            std::vector<Placement>& placed) const {
+    if (static_cast<int>(c.indices.size()) < cluster_.min_size) return std::nullopt;
+    // One seed per occupied cell of a `seed_spacing` grid: the mean of its points.
+    std::map<std::array<long, 3>, std::vector<int>> cells;
+    for (int i : c.indices) {
+      const Eigen::Vector3f q = cloud[i].getVector3fMap() / static_cast<float>(seed_spacing_);
+      cells[{std::lround(std::floor(q.x())), std::lround(std::floor(q.y())),
+             std::lround(std::floor(q.z()))}]
+          .push_back(i);
+    }
+    struct Start {
+      double cost;
+      int model;
+      Eigen::Isometry3d pose;
+      pp::Indices local;
+    };
+    std::vector<Start> starts;
+    const double around2 = std::pow(seed_spacing_, 2);
+    for (const auto& [cell, members] : cells) {
+      if (static_cast<int>(members.size()) < 3) continue;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (int i : members) mean += cloud[i].getVector3fMap().cast<double>();
+      mean /= static_cast<double>(members.size());
+      pp::Indices nearby;
+      for (int i : c.indices)
+        if ((cloud[i].getVector3fMap().cast<double>() - mean).squaredNorm() <= around2)
+          nearby.push_back(i);
+      const std::string colour = pp::measure_colour(cloud, nearby).word;
+      const Eigen::Vector3d ray = (mean - table.camera).normalized();
+      for (int k = 0; k < static_cast<int>(views_.library().models.size()); ++k) {
+        const auto& model = views_.model(k);
+        if (model.colour != colour || model_axes_[static_cast<std::size_t>(k)].elongated) continue;
+        Eigen::Vector3d sorted = model.extents;
+        std::sort(sorted.data(), sorted.data() + 3);
+        const Eigen::Vector3d centre = mean + 0.5 * sorted(1) * ray;
+        const double reach2 = std::pow(0.5 * model.extents.norm() + explain_distance_, 2);
+        pp::Indices local;
+        for (int i : c.indices)
+          if ((cloud[i].getVector3fMap().cast<double>() - centre).squaredNorm() <= reach2)
+            local.push_back(i);
+        if (static_cast<int>(local.size()) < cluster_.min_size) continue;
+        const int yaws = model.symmetric ? 2 : 4;
+        for (int y = 0; y < yaws; ++y) {
+          Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+          pose.linear() =
+              c.measurement.axes *
+              Eigen::AngleAxisd(2 * kPi * y / yaws, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+          pose.translation() = centre - pose.linear() * model.box_centre;
+          Eigen::Isometry3d screened;
+          const double cost =
+              screened_cost(cloud, local, frame, table, k, leaning_, pose, 1.0, screened);
+          starts.push_back({cost, k, screened, local});
+        }
+      }
+    }
+    std::stable_sort(starts.begin(), starts.end(),
+                     [](const Start& a, const Start& b) { return a.cost < b.cost; });
+    struct Found {
+      std::size_t explained;
+      SceneObject object;
+      Placement placement;
+    };
+    std::optional<Found> best;
+    std::vector<int> tried(views_.library().models.size(), 0);
+    for (const Start& st : starts) {
+      if (tried[static_cast<std::size_t>(st.model)]++ >= kSeedFitsPerModel) continue;
+      const Fit f = fit(cloud, st.local, frame, table, st.model, leaning_, st.pose, 1.0);
+      if (!passes(f) || (fallback_max_rmse_ > 0 && f.rms > fallback_max_rmse_) ||
+          (fallback_max_free_space_ > 0 && f.violated > fallback_max_free_space_) ||
+          too_flat(st.model, flatness(*pp::extract(cloud, st.local))))
+        continue;
+      double s = 1.0;
+      Fit sized = f;
+      auto near_to = [&](const Placement& at) {
+        const std::vector<std::vector<float>> dist2{squared_distances_m(cloud, c.indices, at)};
+        return nearest_to(c.indices, dist2, 0, dist2[0]);
+      };
+      const pp::Indices near = near_to({st.model, f.pose, 1.0});
+      if (static_cast<int>(near.size()) < cluster_.min_size) continue;
+      if (fallback_rescale_ > 0)
+        if (const auto resized = rescaled(cloud, near, frame, table, st.model,
+                                          ModelSurface::as_built, f.pose, 1.0, fallback_rescale_))
+          sized = resized->fit, s = resized->scale;
+      if (const auto refit = refitted(cloud, near, frame, table, st.model, sized.pose, s))
+        sized = refit->fit, s = refit->scale;
+      const auto& m = views_.model(st.model);
+      const double centre_height = table.height(sized.pose * (s * m.box_centre));
+      if (centre_height < fallback_min_centre_height_ * s * m.extents.minCoeff()) continue;
+      const pp::Indices explained = near_to({st.model, sized.pose, s});
+      const double continued = continued_share(frame, cloud, table, explained);
+      log().debug(
+          "seeded {} at scale {:.3f}: inliers {:.3f}, rms {:.4f}, violation {:.3f}, explains "
+          "{} points, outline continued {:.3f}",
+          m.id, s, sized.inliers, sized.rms, sized.violated, explained.size(), continued);
+      const std::unordered_set<int> own(explained.begin(), explained.end());
+      const double covered = seen_surface(frame, st.model, leaning_, sized.pose, s, &own).covered;
+      if (continued > seed_max_continued_ || sized.violated > kAxisMaxViolation ||
+          covered < kSeedMinCoverage || (best && best->explained >= explained.size()))
+        continue;
+      SceneObject o;
+      o.colour = pp::measure_colour(cloud, explained).word;
+      name_as(o, st.model, sized.pose, s);
+      o.confidence = 1.0 - std::min(1.0, sized.cost / icp_.max_distance);
+      o.extra["recognised_by"] = "seeds";
+      o.extra["icp_inliers"] = std::to_string(sized.inliers);
+      o.extra["icp_rms"] = std::to_string(sized.rms);
+      o.extra["free_space_violation"] = std::to_string(sized.violated);
+      o.extra["outline_continued"] = std::to_string(continued);
+      o.extra["coverage"] = std::to_string(covered);
+      best = Found{explained.size(), std::move(o), {st.model, sized.pose, s}};
+    }
+    if (!best) return std::nullopt;
+    placed.push_back(best->placement);
+    return std::move(best->object);
+  }
+
   // A cluster no model explains: its measured colour, extents and centre.
   static SceneObject describe_unknown(const Cloud& cloud, const Candidate& c,
                                       const TableFrame& table) {
@@ -1031,8 +1184,11 @@ class GlobalRecogniser final : public Recogniser {
     if (objects.empty()) {
       if (axis_fit_)
         if (auto o = fit_along_axis(cloud, c, table, frame)) return {std::move(*o)};
-      return {describe_unknown(cloud, c, table)};
+      if (seed_spacing_ > 0)
+        if (auto o = fit_from_seeds(cloud, c, table, frame, placed))
+          objects.push_back(std::move(*o));
     }
+    if (objects.empty()) return {describe_unknown(cloud, c, table)};
     if (round >= explain_rounds_) return objects;
     for (const auto& part : pp::cluster(cloud, unexplained(cloud, c.indices, placed), cluster_)) {
       const Candidate rest = match(cloud, part, table);
@@ -1430,41 +1586,72 @@ class GlobalRecogniser final : public Recogniser {
     return seen ? static_cast<double>(violated) / seen : 0.0;
   }
 
-  // The share of a cluster's border pixels (its 4-neighbours outside it, with a return)
-  // whose surface lies nearer the camera than the cluster's by the free-space
-  // tolerance: how much of its silhouette a neighbour in front cuts. 0 without the
-  // image grid.
-  double occluded_share(const Frame& frame, const pp::Indices& indices) const {
+  static Eigen::Vector3d chromaticity(const Cloud::PointType& p) {
+    const Eigen::Vector3d rgb(p.r, p.g, p.b);
+    return rgb / std::max(1.0, rgb.sum());
+  }
+
+  // The share of the border of `indices` (each point's 4-neighbours outside them, with a
+  // return; pixel indices of the frame's image grid) for which `counts(i, j)` holds, i
+  // inside and j outside. 0 without the image grid.
+  template <typename Counts>
+  static double border_share(const Frame& frame, const pp::Indices& indices, Counts counts) {
     if (!has_image_grid(frame)) return 0.0;
     const Cloud& image = *frame.cloud;
     const int w = static_cast<int>(image.width), h = static_cast<int>(image.height);
     const std::unordered_set<int> in(indices.begin(), indices.end());
-    int border = 0, nearer = 0;
+    int border = 0, counted = 0;
     for (int i : indices) {
-      const float z = image[static_cast<std::size_t>(i)].z;
       const int u = i % w, v = i / w;
       for (auto [du, dv] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
         if (u + du < 0 || u + du >= w || v + dv < 0 || v + dv >= h) continue;
         const int j = i + dv * w + du;
-        if (in.count(j)) continue;
-        const float zj = image[static_cast<std::size_t>(j)].z;
-        if (!std::isfinite(zj)) continue;
+        if (in.count(j) || !std::isfinite(image[static_cast<std::size_t>(j)].z)) continue;
         ++border;
-        if (zj < z - free_space_tolerance_) ++nearer;
+        counted += counts(i, j);
       }
     }
-    return border ? static_cast<double>(nearer) / border : 0.0;
+    return border ? static_cast<double>(counted) / border : 0.0;
+  }
+
+  // The share of the border of a fit's points where the surface goes on above the table:
+  // within kSeedStep in depth and kSeedChromaStep in chromaticity. A fruit model fitted
+  // to a patch of a larger smooth surface (a can's side, an apple's cap) ends where that
+  // surface does not; a fruit's own outline is a step in depth or in colour.
+  double continued_share(const Frame& frame, const Cloud& cloud, const TableFrame& table,
+                         const pp::Indices& indices) const {
+    const Cloud& image = *frame.cloud;
+    return border_share(frame, indices, [&](int i, int j) {
+      const auto& pi = cloud[static_cast<std::size_t>(i)];
+      const auto& pj = cloud[static_cast<std::size_t>(j)];
+      return std::abs(image[static_cast<std::size_t>(j)].z -
+                      image[static_cast<std::size_t>(i)].z) <= kSeedStep &&
+             table.height(pj.getVector3fMap().cast<double>()) >= min_height_ &&
+             (chromaticity(pi) - chromaticity(pj)).norm() <= kSeedChromaStep;
+    });
+  }
+
+  // The share of a cluster's border pixels whose surface lies nearer the camera than the
+  // cluster's by the free-space tolerance: how much of its silhouette a neighbour in
+  // front cuts.
+  double occluded_share(const Frame& frame, const pp::Indices& indices) const {
+    const Cloud& image = *frame.cloud;
+    return border_share(frame, indices, [&](int i, int j) {
+      return image[static_cast<std::size_t>(j)].z <
+             image[static_cast<std::size_t>(i)].z - free_space_tolerance_;
+    });
   }
 
   // The fitted model's surface turned to the camera (its points nearest the camera in
   // their pixel, where the frame has a return): the shares the frame sees where the
-  // model puts it (within the free-space tolerance) and past it (farther than that),
-  // 0 without the image grid.
+  // model puts it (within the free-space tolerance; with `own`, only on those cloud
+  // indices) and past it (farther than that), 0 without the image grid.
   struct Surface {
     double covered = 0, overhang = 0;
   };
   Surface seen_surface(const Frame& frame, int model, ModelSurface surface,
-                       const Eigen::Isometry3d& pose, double s) const {
+                       const Eigen::Isometry3d& pose, double s,
+                       const std::unordered_set<int>* own = nullptr) const {
     if (!has_image_grid(frame)) return {};
     const Cloud& image = *frame.cloud;
     const Eigen::Isometry3d to_camera = frame.camera.T_robot_camera.inverse() * pose;
@@ -1505,9 +1692,9 @@ class GlobalRecogniser final : public Recogniser {
         const float z = image.at(u, v).z;
         if (!std::isfinite(z)) continue;
         ++facing;
-        if (std::abs(z - depth) <= free_space_tolerance_)
-          ++seen;
-        else if (z > depth && seen_past_around(u, v, depth))
+        if (std::abs(z - depth) <= free_space_tolerance_) {
+          if (!own || own->count(v * w + u)) ++seen;
+        } else if (z > depth && seen_past_around(u, v, depth))
           ++past;
       }
     if (!facing) return {};
@@ -1605,6 +1792,8 @@ class GlobalRecogniser final : public Recogniser {
   // The surface of the fits of fruit that may lean or lie on others (refit, axis fit).
   ModelSurface leaning_ = ModelSurface::whole;
   bool axis_fit_ = true;
+  double seed_spacing_ = 0.02;
+  double seed_max_continued_ = 0.05;
   bool colour_correction_ = true;
   double colour_prior_ = 1.5;
   std::vector<Axis> model_axes_;  // each model cloud's principal axis (fit_along_axis)

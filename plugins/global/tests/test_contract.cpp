@@ -281,7 +281,7 @@ TEST_CASE("a rod leaning 25 deg is fitted along its axis when nothing else names
   TestEnvironment env;
   // The fallback runs but refuses what it finds (no colour agrees that well).
   const std::string params = open_params("fallback_min_colour: 1.0");
-  auto without = configured<Recogniser>(*lib, env, params + ", axis_fit: false}");
+  auto without = configured<Recogniser>(*lib, env, params + ", axis_fit: false, seed_spacing: 0}");
   auto with = configured<Recogniser>(*lib, env, params + "}");
   // The rod's +x end raised by 25 deg, its lower end on the table.
   const double tilt = 25.0 * M_PI / 180.0;
@@ -295,7 +295,8 @@ TEST_CASE("a rod leaning 25 deg is fitted along its axis when nothing else names
   auto after = with->recognise(frame);
   REQUIRE(before.ok());
   REQUIRE(after.ok());
-  CHECK(named(*before).empty());  // the test has teeth: views and fallback name nothing
+  CHECK(named(*before).empty());  // the test has teeth: views and fallback name nothing (nor
+                                  // the seeds, which run after the axis fit, turned off here)
   const auto objects = named(*after);
   REQUIRE(objects.size() == 1);
   const SceneObject& rod = objects[0];

@@ -35,6 +35,14 @@
 // A flat red disc of H seed 6018 among fruit: the fallback fits a strawberry to its rim,
 // sunk half into the table, and that object must be refused.
 //
+// A lemon of H seed 5010, fully in view, touching a box of nearly its colour: the
+// fallback names nothing in their cluster. Fitted from the seeds spread over it, the
+// lemon must be placed within 5 mm.
+//
+// The distractors of H seed 6012: fitted from seeds, a fruit model takes a patch of a
+// can, whose surface goes on past the model's outline; refused for that, no fruit may be
+// named on any distractor.
+//
 // Big and small red and green apples and carambolas (the renderer's 1.2 and 0.8 times the
 // model) beside an apple of the model's size, apart on the table (examples/sizes_world.yaml):
 // each must be named with its colour and size class.
@@ -89,6 +97,13 @@ std::vector<SceneObject> recognised(const Frame& frame, const std::string& extra
   auto result = recogniser->recognise(frame);
   REQUIRE(result.ok());
   return named(*result);
+}
+
+// How many of the recognised objects (with `extra` parameters) `counted` holds for.
+template <typename Counted>
+int count_named(const Frame& frame, const std::string& extra, Counted counted) {
+  const auto objects = recognised(frame, extra);
+  return static_cast<int>(std::count_if(objects.begin(), objects.end(), counted));
 }
 
 // Dataset H, seed 6012, rendered once for the cases that read it.
@@ -223,13 +238,36 @@ TEST_CASE("a fallback object sunk into the table is refused: a strawberry on a r
   const Frame frame = frame_of(scene, "dataset H, seed 6018");
   // Named objects within 4 cm of the disc's centre (the strawberry lay 3 cm from it).
   auto named_on_disc = [&](const std::string& extra) {
-    int n = 0;
-    for (const SceneObject& o : recognised(frame, extra))
-      n += (o.pose.translation() - disc->pose.translation()).norm() < 0.04;
-    return n;
+    return count_named(frame, extra, [&](const SceneObject& o) {
+      return (o.pose.translation() - disc->pose.translation()).norm() < 0.04;
+    });
   };
   CHECK(named_on_disc("") == 0);
   CHECK(named_on_disc(", fallback_min_centre_height: 0") == 1);  // the test has teeth
+}
+
+TEST_CASE("a cluster the fallback names nothing in is fitted from seeds: a lemon by a box") {
+  const auto [seeded, unseeded] = errors_of(rendered("H", 5010), "dataset H, seed 5010", "lemon",
+                                            {0.435, -0.048, 0.025}, ", seed_spacing: 0");
+  CHECK(seeded < 0.005);
+  CHECK(unseeded > 0.02);  // the test has teeth: without the seeds no lemon is named there
+}
+
+TEST_CASE("a seeded fit whose outline the surface goes on past is refused: fruit on a can") {
+  const Frame frame = frame_of(h_6012(), "dataset H, seed 6012");
+  // Named objects within 5 cm of a distractor's centre and nearer it than any fruit.
+  auto named_on_distractors = [&](const std::string& extra) {
+    return count_named(frame, extra, [&](const SceneObject& o) {
+      const SceneObject* nearest = nullptr;
+      double best = 1.0;
+      for (const SceneObject& t : h_6012().truth.objects)
+        if (const double d = (t.pose.translation() - o.pose.translation()).norm(); d < best)
+          best = d, nearest = &t;
+      return nearest && nearest->category == "distractor" && best < 0.05;
+    });
+  };
+  CHECK(named_on_distractors("") == 0);
+  CHECK(named_on_distractors(", seed_max_continued: 1") > 0);  // the test has teeth
 }
 
 TEST_CASE("big and small apples, red and green apples and carambolas are told apart") {
