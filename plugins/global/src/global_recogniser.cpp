@@ -998,9 +998,8 @@ class GlobalRecogniser final : public Recogniser {
           sized = resized->fit, s = resized->scale;
       if (const auto refit = refitted(cloud, near, frame, table, st.model, sized.pose, s))
         sized = refit->fit, s = refit->scale;
+      if (sunk_into_table(table, {st.model, sized.pose, s})) continue;
       const auto& m = views_.model(st.model);
-      const double centre_height = table.height(sized.pose * (s * m.box_centre));
-      if (centre_height < fallback_min_centre_height_ * s * m.extents.minCoeff()) continue;
       const pp::Indices explained = near_to({st.model, sized.pose, s});
       const double continued = continued_share(frame, cloud, table, explained);
       log().debug(
@@ -1151,14 +1150,8 @@ class GlobalRecogniser final : public Recogniser {
                     views_.model(model).id, violation);
         continue;
       }
-      // A strawberry fitted to the rim of a flat red disc sits half in the table.
       const auto& m = views_.model(model);
-      const double centre_height = table.height(sized.pose * (sized.scale * m.box_centre));
-      if (centre_height < fallback_min_centre_height_ * sized.scale * m.extents.minCoeff()) {
-        log().debug("fallback's {} refused: its centre {:.4f} m above the table, sunk into it",
-                    m.id, centre_height);
-        continue;
-      }
+      if (sunk_into_table(table, {model, sized.pose, sized.scale})) continue;
       SceneObject o = sortcell::localfeatures::to_scene_object(sized, m);
       o.extra["free_space_violation"] = std::to_string(violation);
       o.extra["flatness"] = std::to_string(flat);
@@ -1232,6 +1225,18 @@ class GlobalRecogniser final : public Recogniser {
       queries.insert(queries.end(), {q.x(), q.y(), q.z()});
     }
     return views_.aligner(p.model, ModelSurface::as_built).squared_distances(std::move(queries));
+  }
+
+  // Whether the placed model's box centre lies less than `fallback_min_centre_height` of
+  // its smallest extent above the table: a strawberry fitted to the rim of a flat red
+  // disc sits half in the table.
+  bool sunk_into_table(const TableFrame& table, const Placement& p) const {
+    const auto& m = views_.model(p.model);
+    const double centre_height = table.height(p.pose * (p.scale * m.box_centre));
+    if (centre_height >= fallback_min_centre_height_ * p.scale * m.extents.minCoeff()) return false;
+    log().debug("{} refused: its centre {:.4f} m above the table, sunk into it", m.id,
+                centre_height);
+    return true;
   }
 
   // The same in m^2.
@@ -1587,11 +1592,6 @@ class GlobalRecogniser final : public Recogniser {
     return seen ? static_cast<double>(violated) / seen : 0.0;
   }
 
-  static Eigen::Vector3d chromaticity(const Cloud::PointType& p) {
-    const Eigen::Vector3d rgb(p.r, p.g, p.b);
-    return rgb / std::max(1.0, rgb.sum());
-  }
-
   // The share of the border of `indices` (each point's 4-neighbours outside them, with a
   // return; pixel indices of the frame's image grid) for which `counts(i, j)` holds, i
   // inside and j outside. 0 without the image grid.
@@ -1628,7 +1628,7 @@ class GlobalRecogniser final : public Recogniser {
       return std::abs(image[static_cast<std::size_t>(j)].z -
                       image[static_cast<std::size_t>(i)].z) <= kSeedStep &&
              table.height(pj.getVector3fMap().cast<double>()) >= min_height_ &&
-             (chromaticity(pi) - chromaticity(pj)).norm() <= kSeedChromaStep;
+             pp::chromaticity_distance(pi, pj) <= kSeedChromaStep;
     });
   }
 
