@@ -1667,11 +1667,14 @@ class GlobalRecogniser final : public Recogniser {
         v0 = std::min(v0, pixel->v), v1 = std::max(v1, pixel->v);
       }
     // The depth of the model's nearest point in each pixel of its bounding box.
-    const int bw = u1 - u0 + 1;
-    std::vector<double> nearest(pixels.empty() ? 0 : static_cast<std::size_t>(bw * (v1 - v0 + 1)),
+    const auto bw = static_cast<std::size_t>(u1 - u0 + 1);
+    const auto cell = [&](int u, int v) {
+      return static_cast<std::size_t>(v - v0) * bw + static_cast<std::size_t>(u - u0);
+    };
+    std::vector<double> nearest(pixels.empty() ? 0 : cell(u1, v1) + 1,
                                 std::numeric_limits<double>::infinity());
     for (const Pixel& p : pixels) {
-      double& d = nearest[static_cast<std::size_t>((p.v - v0) * bw + (p.u - u0))];
+      double& d = nearest[cell(p.u, p.v)];
       d = std::min(d, p.depth);
     }
     // Seen past only where the 8 pixels around see past too: the silhouette's rim
@@ -1688,7 +1691,7 @@ class GlobalRecogniser final : public Recogniser {
     int facing = 0, seen = 0, past = 0;
     for (int v = v0; v <= v1; ++v)
       for (int u = u0; u <= u1; ++u) {
-        const double depth = nearest[static_cast<std::size_t>((v - v0) * bw + (u - u0))];
+        const double depth = nearest[cell(u, v)];
         if (!std::isfinite(depth)) continue;
         const float z = image.at(u, v).z;
         if (!std::isfinite(z)) continue;
