@@ -243,6 +243,11 @@ class GlobalRecogniser final : public Recogniser {
                    "turn about the vertical (asymmetric models), then stood on the table and "
                    "shrunk where the camera sees past it; one the free-space check alone "
                    "refused is kept when this fit passes"),
+        param_double("fallback_drop", 0.005, 0.0, 0.1,
+                     "the refit of a fallback object of an elongated model whose lowest point "
+                     "stands more than this above the table (m) also starts it resting on the "
+                     "table, turned each way: a banana of a pile the pipeline raised; 0 = "
+                     "never"),
         param_bool("fill_underside", true,
                    "the refit of the fallback's objects and the axis fit use each model with "
                    "its underside filled by its top mirrored about mid-height: a model built "
@@ -312,6 +317,7 @@ class GlobalRecogniser final : public Recogniser {
     fallback_rescale_ = p.get_double("fallback_rescale");
     fallback_refit_ = p.get_bool("fallback_refit");
     fallback_second_rescale_ = p.get_double("fallback_second_rescale");
+    fallback_drop_ = p.get_double("fallback_drop");
     leaning_ = p.get_bool("fill_underside") ? ModelSurface::whole : ModelSurface::as_built;
     axis_fit_ = p.get_bool("axis_fit");
     seed_spacing_ = p.get_double("seed_spacing");
@@ -1239,6 +1245,19 @@ class GlobalRecogniser final : public Recogniser {
     return true;
   }
 
+  // The height above the table of the lowest point of `model` (its filled surface) at
+  // pose, scale s.
+  double lowest_height(const TableFrame& table, int model, const Eigen::Isometry3d& pose,
+                       double s) const {
+    const Cloud& surface = views_.cloud(model, ModelSurface::whole);
+    const std::size_t step = std::max<std::size_t>(1, surface.size() / kFreeSpaceSamples);
+    double lowest = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < surface.size(); i += step)
+      lowest =
+          std::min(lowest, table.height(pose * (s * surface[i].getVector3fMap().cast<double>())));
+    return lowest;
+  }
+
   // The same in m^2.
   std::vector<float> squared_distances_m(const Cloud& cloud, const pp::Indices& indices,
                                          const Placement& p) const {
@@ -1474,7 +1493,8 @@ class GlobalRecogniser final : public Recogniser {
   // only `fallback_icp_distance` and turns a pear whose neck it took for its body by a
   // quarter or half turn; the ICP here reaches `icp_max_distance` on the points nearest
   // the object, from its pose and (asymmetric models) that pose turned about the
-  // vertical, and the passing fit of lowest cost is settled. Empty when none passes.
+  // vertical (and, elongated ones, dropped onto the table), and the passing fit of lowest
+  // cost is settled. Empty when none passes.
   std::optional<SizedFit> refitted(const Cloud& cloud, const pp::Indices& indices,
                                    const Frame& frame, const TableFrame& table, int model,
                                    const Eigen::Isometry3d& pose, double s) const {
@@ -1484,6 +1504,19 @@ class GlobalRecogniser final : public Recogniser {
       const Eigen::Vector3d centre = pose * (s * views_.model(model).box_centre);
       for (double angle : {kPi, kPi / 2, -kPi / 2})
         starts.push_back(turned(pose, centre, table.up, angle));
+      // An elongated fruit the pipeline raised above the table (a banana in a pile) is
+      // also started resting on it, turned each way. (Round and pear-shaped fruit lost
+      // more than they gained so: docs/recognition-history.md, session 22.)
+      const double clearance =
+          fallback_drop_ > 0 && model_axes_[static_cast<std::size_t>(model)].elongated
+              ? lowest_height(table, model, pose, s)
+              : 0.0;
+      if (clearance > fallback_drop_)
+        for (std::size_t i = 0, n = starts.size(); i < n; ++i) {
+          Eigen::Isometry3d dropped = starts[i];
+          dropped.translation() -= clearance * table.up.normalized();
+          starts.push_back(dropped);
+        }
     }
     Fit f = best_start(cloud, indices, frame, table, model, leaning_, s, starts, false);
     if (!passes(f)) return std::nullopt;
@@ -1792,6 +1825,7 @@ class GlobalRecogniser final : public Recogniser {
   double fallback_min_centre_height_ = 0.25;
   double fallback_rescale_ = 0.15;
   double fallback_second_rescale_ = 0.1;
+  double fallback_drop_ = 0.005;
   bool fallback_refit_ = true;
   // The surface of the fits of fruit that may lean or lie on others (refit, axis fit).
   ModelSurface leaning_ = ModelSurface::whole;

@@ -23,6 +23,10 @@
 // near its pose stop short of one end. Taken again from where the refit put it, and the
 // banana sized and refitted on them, it must be placed within 6 mm.
 //
+// A banana of H seed 5018, fully in view: the fallback places it 13 mm off, its lowest
+// point 15 mm above the table. Its refit also started resting on the table, it must be
+// placed within 8 mm.
+//
 // A banana of H seed 6014 leaning on an apple, fully in view: the camera sees part of
 // its underside, which the model built from views above a table lacks, so the fit of
 // the model as built slides off it. With the underside filled, the axis fit must place it
@@ -213,6 +217,13 @@ TEST_CASE("a fallback object is sized again on the points near its refit: a bana
                                        {0.615, 0.127, 0.038}, ", fallback_second_rescale: 0");
   CHECK(again < 0.006);
   CHECK(once > 0.008);  // the test has teeth: sized once, on the points near the fallback's pose
+}
+
+TEST_CASE("a fallback object placed above the table is also refitted resting on it: a banana") {
+  const auto [dropped, floating] = errors_of(rendered("H", 5018), "dataset H, seed 5018", "banana",
+                                             {0.59, -0.249, 0.046}, ", fallback_drop: 0");
+  CHECK(dropped < 0.008);
+  CHECK(floating > 0.01);  // the test has teeth: refitted only where the fallback put it
 }
 
 TEST_CASE("a leaning banana is fitted by the model with its underside filled") {
