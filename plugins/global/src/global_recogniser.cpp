@@ -243,6 +243,10 @@ class GlobalRecogniser final : public Recogniser {
                    "turn about the vertical (asymmetric models), then stood on the table and "
                    "shrunk where the camera sees past it; one the free-space check alone "
                    "refused is kept when this fit passes"),
+        param_bool("grow_from_ends", true,
+                   "the size search of the fallback's objects, the axis fit and the seeds also "
+                   "grows an elongated model with either end of its axis kept in place (a "
+                   "banana fitted short of a hidden end); false = about its box centre only"),
         param_double("fallback_drop", 0.005, 0.0, 0.1,
                      "the refit of a fallback object of an elongated model whose lowest point "
                      "stands more than this above the table (m) also starts it resting on the "
@@ -318,6 +322,7 @@ class GlobalRecogniser final : public Recogniser {
     fallback_refit_ = p.get_bool("fallback_refit");
     fallback_second_rescale_ = p.get_double("fallback_second_rescale");
     fallback_drop_ = p.get_double("fallback_drop");
+    grow_from_ends_ = p.get_bool("grow_from_ends");
     leaning_ = p.get_bool("fill_underside") ? ModelSurface::whole : ModelSurface::as_built;
     axis_fit_ = p.get_bool("axis_fit");
     seed_spacing_ = p.get_double("seed_spacing");
@@ -1409,19 +1414,22 @@ class GlobalRecogniser final : public Recogniser {
     return f;
   }
 
-  // The pose of `model` fitted at scale s, at `scale` instead with its box centre kept.
-  Eigen::Isometry3d at_scale(int model, const Eigen::Isometry3d& fitted, double s,
-                             double scale) const {
-    const Eigen::Vector3d box_centre = views_.model(model).box_centre;
+  // The pose of a model fitted at scale s, at `scale` instead with its point `kept`
+  // (model frame, scale 1) where it was.
+  static Eigen::Isometry3d at_scale(const Eigen::Isometry3d& fitted, double s, double scale,
+                                    const Eigen::Vector3d& kept) {
     Eigen::Isometry3d pose = fitted;
-    pose.translation() = fitted * (s * box_centre) - fitted.linear() * (scale * box_centre);
+    pose.translation() = fitted * (s * kept) - fitted.linear() * (scale * kept);
     return pose;
   }
 
   // A fit's size from free space: a model too large overhangs where the camera sees
   // past it, one too small leaves the ends of its points unexplained. Sizes within
   // `reach` of s in steps of 5 % (the box centre kept) are screened like the ICP starts
-  // and the best is refined: that fit, when it is at another size and passes.
+  // and the best is refined: that fit, when it is at another size and passes. With
+  // `grow_from_ends`, an elongated model is also grown with either end of its axis kept:
+  // a banana fitted short of a hidden end grows towards it, where growing about its
+  // centre would push the other end over the table the camera sees.
   struct SizedFit {
     Fit fit;
     double scale = 1.0;
@@ -1434,11 +1442,18 @@ class GlobalRecogniser final : public Recogniser {
     const int steps = static_cast<int>(std::lround(reach / kSizeStep));
     double best_cost = std::numeric_limits<double>::infinity(), best_scale = s;
     Eigen::Isometry3d best_screened, pose;
+    // The model points (scale 1) a size keeps where they are.
+    std::vector<Eigen::Vector3d> kept{views_.model(model).box_centre};
+    const Axis& own = model_axes_[static_cast<std::size_t>(model)];
+    if (grow_from_ends_ && own.elongated)
+      for (double end : {-0.5, 0.5}) kept.push_back(own.mean + end * own.length * own.direction);
     for (int k = -steps; k <= steps; ++k) {
       const double scale = std::clamp(s * (1 + k * kSizeStep), min_scale_, max_scale_);
-      const double cost = screened_cost(cloud, indices, frame, table, model, surface,
-                                        at_scale(model, fitted, s, scale), scale, pose);
-      if (cost < best_cost) best_cost = cost, best_scale = scale, best_screened = pose;
+      for (std::size_t i = 0; i < (scale > s ? kept.size() : 1); ++i) {
+        const double cost = screened_cost(cloud, indices, frame, table, model, surface,
+                                          at_scale(fitted, s, scale, kept[i]), scale, pose);
+        if (cost < best_cost) best_cost = cost, best_scale = scale, best_screened = pose;
+      }
     }
     if (best_scale == s) return std::nullopt;
     const Fit f = fit(cloud, indices, frame, table, model, surface, best_screened, best_scale);
@@ -1461,7 +1476,8 @@ class GlobalRecogniser final : public Recogniser {
       if (scale < min_scale_) break;
       IcpResult r;
       const Eigen::Isometry3d pose =
-          screen(cloud, indices, model, surface, at_scale(model, fitted, s, scale), scale, r);
+          screen(cloud, indices, model, surface,
+                 at_scale(fitted, s, scale, views_.model(model).box_centre), scale, r);
       if (seen_surface(frame, model, surface, pose, scale).overhang > max_overhang_) continue;
       const Fit f = fit(cloud, indices, frame, table, model, surface, pose, scale);
       if (!passes(f)) return std::nullopt;
@@ -1826,6 +1842,7 @@ class GlobalRecogniser final : public Recogniser {
   double fallback_rescale_ = 0.15;
   double fallback_second_rescale_ = 0.1;
   double fallback_drop_ = 0.005;
+  bool grow_from_ends_ = true;
   bool fallback_refit_ = true;
   // The surface of the fits of fruit that may lean or lie on others (refit, axis fit).
   ModelSurface leaning_ = ModelSurface::whole;

@@ -23,9 +23,13 @@
 // near its pose stop short of one end. Taken again from where the refit put it, and the
 // banana sized and refitted on them, it must be placed within 6 mm.
 //
-// A banana of H seed 5018, fully in view: the fallback places it 13 mm off, its lowest
-// point 15 mm above the table. Its refit also started resting on the table, it must be
-// placed within 8 mm.
+// A banana of H seed 1017, fully in view: the fallback's fit of it stands 4 mm higher
+// than the banana and 5.7 mm off. Its refit also started resting on the table, it must
+// be placed within 3 mm.
+//
+// A banana of H seed 5008, a fifth of it hidden: sized about its centre it ends 12 %
+// short and 15 mm off. Its size also grown with either end kept, it must be placed within
+// 8 mm.
 //
 // A banana of H seed 6014 leaning on an apple, fully in view: the camera sees part of
 // its underside, which the model built from views above a table lacks, so the fit of
@@ -220,10 +224,17 @@ TEST_CASE("a fallback object is sized again on the points near its refit: a bana
 }
 
 TEST_CASE("a fallback object placed above the table is also refitted resting on it: a banana") {
-  const auto [dropped, floating] = errors_of(rendered("H", 5018), "dataset H, seed 5018", "banana",
-                                             {0.59, -0.249, 0.046}, ", fallback_drop: 0");
-  CHECK(dropped < 0.008);
-  CHECK(floating > 0.01);  // the test has teeth: refitted only where the fallback put it
+  const auto [dropped, floating] = errors_of(rendered("H", 1017), "dataset H, seed 1017", "banana",
+                                             {0.383, 0.258, 0.033}, ", fallback_drop: 0");
+  CHECK(dropped < 0.003);
+  CHECK(floating > 0.0045);  // the test has teeth: refitted only where the fallback put it
+}
+
+TEST_CASE("an elongated fit is also grown from either end: a banana with a hidden end") {
+  const auto [grown, centred] = errors_of(rendered("H", 5008), "dataset H, seed 5008", "banana",
+                                          {0.719, 0.352, 0.055}, ", grow_from_ends: false");
+  CHECK(grown < 0.008);
+  CHECK(centred > 0.012);  // the test has teeth: grown about its centre it stays short
 }
 
 TEST_CASE("a leaning banana is fitted by the model with its underside filled") {
