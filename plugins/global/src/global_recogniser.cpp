@@ -245,8 +245,9 @@ class GlobalRecogniser final : public Recogniser {
                    "refused is kept when this fit passes"),
         param_bool("grow_from_ends", true,
                    "the size search of the fallback's objects, the axis fit and the seeds also "
-                   "grows an elongated model with either end of its axis kept in place (a "
-                   "banana fitted short of a hidden end); false = about its box centre only"),
+                   "grows a model that is not symmetric with either end of its principal axis "
+                   "kept in place (a banana fitted short of a hidden end); false = about its "
+                   "box centre only"),
         param_double("fallback_drop", 0.005, 0.0, 0.1,
                      "the refit of a fallback object of an elongated model whose lowest point "
                      "stands more than this above the table (m) also starts it resting on the "
@@ -1427,9 +1428,9 @@ class GlobalRecogniser final : public Recogniser {
   // past it, one too small leaves the ends of its points unexplained. Sizes within
   // `reach` of s in steps of 5 % (the box centre kept) are screened like the ICP starts
   // and the best is refined: that fit, when it is at another size and passes. With
-  // `grow_from_ends`, an elongated model is also grown with either end of its axis kept:
-  // a banana fitted short of a hidden end grows towards it, where growing about its
-  // centre would push the other end over the table the camera sees.
+  // `grow_from_ends`, a model that is not symmetric is also grown with either end of its
+  // principal axis kept: a banana fitted short of a hidden end grows towards it, where
+  // growing about its centre would push the other end over the table the camera sees.
   struct SizedFit {
     Fit fit;
     double scale = 1.0;
@@ -1445,7 +1446,7 @@ class GlobalRecogniser final : public Recogniser {
     // The model points (scale 1) a size keeps where they are.
     std::vector<Eigen::Vector3d> kept{views_.model(model).box_centre};
     const Axis& own = model_axes_[static_cast<std::size_t>(model)];
-    if (grow_from_ends_ && own.elongated)
+    if (grow_from_ends_ && !views_.model(model).symmetric)
       for (double end : {-0.5, 0.5}) kept.push_back(own.mean + end * own.length * own.direction);
     for (int k = -steps; k <= steps; ++k) {
       const double scale = std::clamp(s * (1 + k * kSizeStep), min_scale_, max_scale_);
