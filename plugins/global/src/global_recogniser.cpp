@@ -831,6 +831,9 @@ class GlobalRecogniser final : public Recogniser {
     return a;
   }
 
+  // The principal axis of a model's points (model frame, scale 1).
+  const Axis& model_axis(int model) const { return model_axes_[static_cast<std::size_t>(model)]; }
+
   // An elongated cluster that neither the views nor the fallback named (a banana
   // leaning on a fruit: no view of a model resting flat matches it, and a smooth banana
   // gives local features little to hold), fitted by each elongated model of its colour
@@ -859,7 +862,7 @@ class GlobalRecogniser final : public Recogniser {
     for (int k = 0; k < static_cast<int>(views_.library().models.size()); ++k) {
       const auto& model = views_.model(k);
       if (model.colour != colour) continue;
-      const Axis& own = model_axes_[static_cast<std::size_t>(k)];
+      const Axis& own = model_axis(k);
       const double s = seen.length / own.length;
       if (!own.elongated || s < min_scale_ || s > max_scale_) continue;
       // Model frame: its axis, the model's up made square to it; the same in the scene.
@@ -956,7 +959,7 @@ class GlobalRecogniser final : public Recogniser {
       const Eigen::Vector3d ray = (mean - table.camera).normalized();
       for (int k = 0; k < static_cast<int>(views_.library().models.size()); ++k) {
         const auto& model = views_.model(k);
-        if (model.colour != colour || model_axes_[static_cast<std::size_t>(k)].elongated) continue;
+        if (model.colour != colour || model_axis(k).elongated) continue;
         Eigen::Vector3d sorted = model.extents;
         std::sort(sorted.data(), sorted.data() + 3);
         const Eigen::Vector3d centre = mean + 0.5 * sorted(1) * ray;
@@ -1445,7 +1448,7 @@ class GlobalRecogniser final : public Recogniser {
     Eigen::Isometry3d best_screened, pose;
     // The model points (scale 1) a size keeps where they are.
     std::vector<Eigen::Vector3d> kept{views_.model(model).box_centre};
-    const Axis& own = model_axes_[static_cast<std::size_t>(model)];
+    const Axis& own = model_axis(model);
     if (grow_from_ends_ && !views_.model(model).symmetric)
       for (double end : {-0.5, 0.5}) kept.push_back(own.mean + end * own.length * own.direction);
     for (int k = -steps; k <= steps; ++k) {
@@ -1524,10 +1527,9 @@ class GlobalRecogniser final : public Recogniser {
       // An elongated fruit the pipeline raised above the table (a banana in a pile) is
       // also started resting on it, turned each way. (Round and pear-shaped fruit lost
       // more than they gained so: docs/recognition-history.md, session 22.)
-      const double clearance =
-          fallback_drop_ > 0 && model_axes_[static_cast<std::size_t>(model)].elongated
-              ? lowest_height(table, model, pose, s)
-              : 0.0;
+      const double clearance = fallback_drop_ > 0 && model_axis(model).elongated
+                                   ? lowest_height(table, model, pose, s)
+                                   : 0.0;
       if (clearance > fallback_drop_)
         for (std::size_t i = 0, n = starts.size(); i < n; ++i) {
           Eigen::Isometry3d dropped = starts[i];

@@ -220,7 +220,7 @@ TEST_CASE("a fallback object is sized again on the points near its refit: a bana
   const auto [again, once] = errors_of(h_6012(), "dataset H, seed 6012", "banana",
                                        {0.615, 0.127, 0.038}, ", fallback_second_rescale: 0");
   CHECK(again < 0.006);
-  CHECK(once > 0.007);  // the test has teeth: sized once, on the points near the fallback's pose
+  CHECK(once > 0.008);  // the test has teeth: sized once, on the points near the fallback's pose
 }
 
 TEST_CASE("a fallback object placed above the table is also refitted resting on it: a banana") {
