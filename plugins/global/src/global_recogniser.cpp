@@ -62,6 +62,9 @@ constexpr int kSeedFitsPerModel = 2;
 constexpr double kSeedMinCoverage = 0.35;
 constexpr double kSeedStep = 0.006;
 constexpr double kSeedChromaStep = 0.05;
+// A fallback object the local-feature pipeline sees less of than it asks of a whole
+// region is partly seen (`fallback_min_visible`).
+const double kFullySeen = sortcell::localfeatures::Options{}.min_visible;
 
 // `pose` turned by `angle` about the line through `centre` along `axis`.
 Eigen::Isometry3d turned(const Eigen::Isometry3d& pose, const Eigen::Vector3d& centre,
@@ -209,6 +212,11 @@ class GlobalRecogniser final : public Recogniser {
         param_double("fallback_min_support", 0.15, 0.0, 1.0,
                      "share of a cluster's free points one fallback object must explain (one "
                      "fruit of a pile of three explains about a third)"),
+        param_double("fallback_min_visible", 0.3, 0.0, 1.0,
+                     "share of a fallback object's model surface turned to the camera that its "
+                     "points must show; below the pipeline's own 0.4 (partly seen: a fruit "
+                     "behind others) only a symmetric model is kept, and only when the camera "
+                     "sees past at most max_overhang of that surface"),
         param_double("fallback_icp_distance", 0.008, 0.002, 0.05,
                      "correspondence distance of the fallback's ICP refinement (m): shorter than "
                      "the cshot recogniser's 12 mm, so a fit is not pulled onto a touching fruit"),
@@ -323,6 +331,7 @@ class GlobalRecogniser final : public Recogniser {
     fallback_refit_ = p.get_bool("fallback_refit");
     fallback_second_rescale_ = p.get_double("fallback_second_rescale");
     fallback_drop_ = p.get_double("fallback_drop");
+    fallback_min_visible_ = p.get_double("fallback_min_visible");
     grow_from_ends_ = p.get_bool("grow_from_ends");
     leaning_ = p.get_bool("fill_underside") ? ModelSurface::whole : ModelSurface::as_built;
     axis_fit_ = p.get_bool("axis_fit");
@@ -1075,6 +1084,7 @@ class GlobalRecogniser final : public Recogniser {
     o.estimate_scale = true;
     o.max_instances = 8;  // a row of touching fruit holds more than a pile's four
     o.min_support = min_support;
+    o.min_visible = fallback_min_visible_;
     // In a pile the neighbours' surfaces lie within the pipeline's 12 mm reach and pull
     // its refinement off the fruit (a good coarse fit ended explaining nothing).
     o.icp_max_distance = icp_distance;
@@ -1118,13 +1128,17 @@ class GlobalRecogniser final : public Recogniser {
       // Refused by free space alone, the object may be the right fruit at a wrong pose (a
       // leaning banana): the refit, when it passes, decides.
       const bool space_refused = !passes(1.0, violation, 0.0);
-      if ((space_refused && !fallback_refit_) ||
+      // The pipeline sees only the cluster, so the part of a fruit a neighbour in front
+      // hides counts as unseen. Seen this little, a round fruit's cap still pins its
+      // centre; a pear's or banana's pose it does not (slivers of pears sat 2 cm off).
+      const bool partly_seen = d.visible < kFullySeen;
+      if ((space_refused && !fallback_refit_) || (partly_seen && !views_.model(model).symmetric) ||
           (fallback_max_rmse_ > 0 && d.rmse > fallback_max_rmse_) || too_flat(model, flat) ||
           d.colour < fallback_min_colour_) {
         log().debug(
             "fallback's {} refused: free-space violation {:.3f}, rmse {:.4f}, flatness {:.3f}, "
-            "colour {:.2f}",
-            views_.model(model).id, violation, d.rmse, flat, d.colour);
+            "colour {:.2f}, seen {:.2f}",
+            views_.model(model).id, violation, d.rmse, flat, d.colour, d.visible);
         continue;
       }
       const pp::Indices near =
@@ -1164,6 +1178,17 @@ class GlobalRecogniser final : public Recogniser {
         log().debug("fallback's {} refused: free-space violation {:.3f} at its size",
                     views_.model(model).id, violation);
         continue;
+      }
+      // What the pipeline did not see of a partly seen fruit must be hidden by something
+      // in front, not seen past.
+      if (partly_seen && max_overhang_ > 0) {
+        const double overhang =
+            seen_surface(frame, model, ModelSurface::as_built, sized.pose, sized.scale).overhang;
+        if (overhang > max_overhang_) {
+          log().debug("fallback's {} refused: seen {:.2f} by the pipeline, {:.3f} seen past",
+                      views_.model(model).id, d.visible, overhang);
+          continue;
+        }
       }
       const auto& m = views_.model(model);
       if (sunk_into_table(table, {model, sized.pose, sized.scale})) continue;
@@ -1845,6 +1870,7 @@ class GlobalRecogniser final : public Recogniser {
   double fallback_rescale_ = 0.15;
   double fallback_second_rescale_ = 0.1;
   double fallback_drop_ = 0.005;
+  double fallback_min_visible_ = 0.3;
   bool grow_from_ends_ = true;
   bool fallback_refit_ = true;
   // The surface of the fits of fruit that may lean or lie on others (refit, axis fit).

@@ -31,6 +31,11 @@
 // short and 15 mm off. Its size also grown with either end kept, it must be placed within
 // 8 mm.
 //
+// A green apple of H seed 5006, two thirds hidden behind its neighbours: the fallback's
+// pipeline, which sees only the cluster, finds 0.36 of the model's surface turned to the
+// camera. Kept down to 0.3 when round and hidden where unseen, it must be placed within
+// 1 cm.
+//
 // A banana of H seed 6014 leaning on an apple, fully in view: the camera sees part of
 // its underside, which the model built from views above a table lacks, so the fit of
 // the model as built slides off it. With the underside filled, the axis fit must place it
@@ -235,6 +240,13 @@ TEST_CASE("an elongated fit is also grown from either end: a banana with a hidde
                                           {0.719, 0.352, 0.055}, ", grow_from_ends: false");
   CHECK(grown < 0.008);
   CHECK(centred > 0.012);  // the test has teeth: grown about its centre it stays short
+}
+
+TEST_CASE("a fruit mostly hidden behind others is named by the fallback: a green apple") {
+  const auto [named, refused] = errors_of(rendered("H", 5006), "dataset H, seed 5006", "apple",
+                                          {0.299, 0.394, 0.052}, ", fallback_min_visible: 0.4");
+  CHECK(named < 0.01);
+  CHECK(refused > 0.02);  // the test has teeth: at the pipeline's own bound it is unknown
 }
 
 TEST_CASE("a leaning banana is fitted by the model with its underside filled") {
