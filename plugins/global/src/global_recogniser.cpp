@@ -1693,17 +1693,22 @@ class GlobalRecogniser final : public Recogniser {
   }
 
   // The share of the border of a fit's points where the surface goes on above the table:
-  // within kSeedStep in depth and kSeedChromaStep in chromaticity. A fruit model fitted
-  // to a patch of a larger smooth surface (a can's side, an apple's cap) ends where that
-  // surface does not; a fruit's own outline is a step in depth or in colour.
+  // within kSeedStep in depth (more where the sensor's own depth steps are larger, as
+  // the clustering gap grows: `cluster_range_tolerance` times the squared range) and
+  // kSeedChromaStep in chromaticity. A fruit model fitted to a patch of a larger smooth
+  // surface (a can's side, an apple's cap) ends where that surface does not; a fruit's
+  // own outline is a step in depth or in colour. At 1.54 m a Kinect v1 steps 7.5 mm, so
+  // with a fixed 6 mm a box's face seemed to end everywhere.
   double continued_share(const Frame& frame, const Cloud& cloud, const TableFrame& table,
                          const pp::Indices& indices) const {
     const Cloud& image = *frame.cloud;
     return border_share(frame, indices, [&](int i, int j) {
       const auto& pi = cloud[static_cast<std::size_t>(i)];
       const auto& pj = cloud[static_cast<std::size_t>(j)];
-      return std::abs(image[static_cast<std::size_t>(j)].z -
-                      image[static_cast<std::size_t>(i)].z) <= kSeedStep &&
+      const auto& seen = image[static_cast<std::size_t>(i)];
+      const double range2 = seen.getVector3fMap().squaredNorm();  // camera frame
+      const double step = std::max(kSeedStep, cluster_.range_tolerance * range2);
+      return std::abs(image[static_cast<std::size_t>(j)].z - seen.z) <= step &&
              table.height(pj.getVector3fMap().cast<double>()) >= min_height_ &&
              pp::chromaticity_distance(pi, pj) <= kSeedChromaStep;
     });

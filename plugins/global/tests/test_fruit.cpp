@@ -56,6 +56,10 @@
 // can, whose surface goes on past the model's outline; refused for that, no fruit may be
 // named on any distractor.
 //
+// The same from a camera 1.54 m from the table (H seed 8000), where the sensor's depth
+// steps (7.5 mm) exceed the 6 mm within which a surface goes on: that step grows with
+// the squared range as the clustering gap does, and no fruit may be named on a red box.
+//
 // Big and small red and green apples and carambolas (the renderer's 1.2 and 0.8 times the
 // model) beside an apple of the model's size, apart on the table (examples/sizes_world.yaml):
 // each must be named with its colour and size class.
@@ -78,13 +82,14 @@ using namespace sortcell::conformance;
 
 namespace {
 // Scene `seed` of dataset `set`, as `sortcell synth --dataset SET --seed SEED` renders it.
-render::SyntheticScene rendered(const std::string& set, std::uint64_t seed) {
+render::SyntheticScene rendered(const std::string& set, std::uint64_t seed,
+                                const CellGeometry& cell = render::default_cell()) {
   auto catalogue = render::ModelCatalogue::open_default();
   REQUIRE_MESSAGE(catalogue.ok(), (catalogue.ok() ? "" : catalogue.message()));
   auto spec = render::dataset_spec(set, seed, **catalogue);
   REQUIRE(spec.ok());
-  auto scene = render::synthesise(*spec, render::default_cell(), seed, **catalogue,
-                                  render::dataset_placement(set), {});
+  auto scene =
+      render::synthesise(*spec, cell, seed, **catalogue, render::dataset_placement(set), {});
   REQUIRE(scene.ok());
   return std::move(*scene);
 }
@@ -117,6 +122,20 @@ template <typename Counted>
 int count_named(const Frame& frame, const std::string& extra, Counted counted) {
   const auto objects = recognised(frame, extra);
   return static_cast<int>(std::count_if(objects.begin(), objects.end(), counted));
+}
+
+// How many objects of the recogniser (with `extra` parameters) are named within 5 cm of
+// a distractor of `scene` and nearer it than any fruit.
+int named_on_distractors(const render::SyntheticScene& scene, const Frame& frame,
+                         const std::string& extra) {
+  return count_named(frame, extra, [&](const SceneObject& o) {
+    const SceneObject* nearest = nullptr;
+    double best = 1.0;
+    for (const SceneObject& t : scene.truth.objects)
+      if (const double d = (t.pose.translation() - o.pose.translation()).norm(); d < best)
+        best = d, nearest = &t;
+    return nearest && nearest->category == "distractor" && best < 0.05;
+  });
 }
 
 // Dataset H, seed 6012, rendered once for the cases that read it.
@@ -289,19 +308,18 @@ TEST_CASE("a cluster the fallback names nothing in is fitted from seeds: a lemon
 
 TEST_CASE("a seeded fit whose outline the surface goes on past is refused: fruit on a can") {
   const Frame frame = frame_of(h_6012(), "dataset H, seed 6012");
-  // Named objects within 5 cm of a distractor's centre and nearer it than any fruit.
-  auto named_on_distractors = [&](const std::string& extra) {
-    return count_named(frame, extra, [&](const SceneObject& o) {
-      const SceneObject* nearest = nullptr;
-      double best = 1.0;
-      for (const SceneObject& t : h_6012().truth.objects)
-        if (const double d = (t.pose.translation() - o.pose.translation()).norm(); d < best)
-          best = d, nearest = &t;
-      return nearest && nearest->category == "distractor" && best < 0.05;
-    });
-  };
-  CHECK(named_on_distractors("") == 0);
-  CHECK(named_on_distractors(", seed_max_continued: 1") > 0);  // the test has teeth
+  CHECK(named_on_distractors(h_6012(), frame, "") == 0);
+  CHECK(named_on_distractors(h_6012(), frame, ", seed_max_continued: 1") > 0);  // teeth
+}
+
+TEST_CASE("a seeded fit on a box's face is refused from a camera 1.54 m away too") {
+  // The default camera moved back along its viewing direction, to (1.60, 0, 1.125).
+  CellGeometry far = render::default_cell();
+  far.camera.T_robot_camera.translation() = Eigen::Vector3d(1.60, 0.0, 1.125);
+  const render::SyntheticScene scene = rendered("H", 8000, far);
+  const Frame frame = frame_of(scene, "dataset H, seed 8000, camera at 1.54 m");
+  CHECK(named_on_distractors(scene, frame, "") == 0);
+  CHECK(named_on_distractors(scene, frame, ", seed_max_continued: 1") > 0);  // teeth
 }
 
 TEST_CASE("big and small apples, red and green apples and carambolas are told apart") {
