@@ -57,7 +57,7 @@ constexpr double kSizeStep = 0.05;
 // fit_from_seeds fits each model's kSeedFitsPerModel best-screened starts; it refuses
 // a fit whose own points cover less than kSeedMinCoverage of the surface it turns to the
 // camera. Its outline goes on where a neighbouring pixel lies within kSeedStep in depth
-// and kSeedChromaStep in chromaticity.
+// (more at long range: continued_share) and kSeedChromaStep in chromaticity.
 constexpr int kSeedFitsPerModel = 2;
 constexpr double kSeedMinCoverage = 0.35;
 constexpr double kSeedStep = 0.006;
