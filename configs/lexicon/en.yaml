@@ -166,6 +166,15 @@ conjunctions: [and, then, and then, after that, also, as well as]
 
 pronouns: [it, them, they, those ones, these ones, ones]
 
+# Relative clauses: "the apples that are red" gives the apples the colour; "the apple
+# that is on the left" places the object, not the destination.
+relatives: [that are, which are, that is, which is, who are, that were, which were]
+
+# A rule names the objects to sort and cannot exclude some: a command holding one of
+# these is not turned into a rule ("put the apples that are not red ...").
+negations: [not, never, except, except for, but not, other than, apart from, aside from,
+            excluding]
+
 # Removed by the syntax pre-processing: politeness, manner, time, fillers.
 drop: [please, kindly, carefully, gently, softly, quickly, slowly, fast, now, right now,
        immediately, just, simply, could you, can you, would you, will you, could you please,
@@ -174,7 +183,7 @@ drop: [please, kindly, carefully, gently, softly, quickly, slowly, fast, now, ri
        robot, hey, hi, hello, ok, okay, alright, all right, thanks, thank you, for me,
        also, too, again, there, here, some, any, please do, try to, make sure to,
        is, are, be, should, must, will, to be, way, all the way, up, down, with,
-       that are, which are, that is, which is, lying, sitting, placed, located, over there,
+       lying, sitting, placed, located, over there,
        one by one, each one, yourself, um, uh, so]
 
 plurals:

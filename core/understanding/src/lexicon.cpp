@@ -61,6 +61,10 @@ const char* to_string(WordClass c) {
       return "conjunction";
     case WordClass::Pronoun:
       return "pronoun";
+    case WordClass::Relative:
+      return "relative";
+    case WordClass::Negation:
+      return "negation";
     case WordClass::Drop:
       return "drop";
   }
@@ -292,6 +296,10 @@ Result<Lexicon> load_lexicon(const std::filesystem::path& path) {
       loader.words(node, C::Conjunction, {});
     } else if (key == "pronouns") {
       loader.words(node, C::Pronoun, {});
+    } else if (key == "relatives") {
+      loader.words(node, C::Relative, {});
+    } else if (key == "negations") {
+      loader.words(node, C::Negation, {});
     } else if (key == "drop") {
       loader.words(node, C::Drop, {});
     } else if (key == "verbs") {

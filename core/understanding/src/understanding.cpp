@@ -82,6 +82,7 @@ struct Phrase {
   const Token* unknown_head = nullptr;  // an unknown word in a noun's place
   const Token* marker = nullptr;        // the preposition before it
   bool postposition = false;            // closed by 里/上 (Chinese)
+  int describes = -1;  // a relative clause's phrase: the index of the phrase it describes
   std::string role;
 
   bool empty() const { return modifiers.empty() && !head && !unknown_head; }
@@ -101,6 +102,13 @@ struct Phrase {
     return std::nullopt;
   }
   bool plural() const { return head && head->plural; }
+  // Only colours and sizes: "red" in "the apples that are red".
+  bool attributes_only() const {
+    return !head && !unknown_head && !marker && !modifiers.empty() &&
+           std::all_of(modifiers.begin(), modifiers.end(), [](const Token* t) {
+             return t->word_class == WordClass::Colour || t->word_class == WordClass::Size;
+           });
+  }
 };
 
 const char* modifier_kind(WordClass c) {
@@ -239,8 +247,19 @@ Analysis Understanding::analyse(std::string_view text, std::string lang,
   const Token* verb = nullptr;
   std::vector<const Token*> other_verbs;
   const Token* last_verb = nullptr;  // the action a chain of verbs ends in
+  int described = -1;                // after "that are": the phrase the next one describes
   auto close = [&] {
-    if (!cur.empty()) phrases.push_back(cur);
+    if (!cur.empty()) {
+      if (described >= 0 && cur.attributes_only()) {
+        // "the apples that are red": the colour belongs to the apples.
+        auto& into = phrases[static_cast<std::size_t>(described)].modifiers;
+        into.insert(into.end(), cur.modifiers.begin(), cur.modifiers.end());
+      } else {
+        cur.describes = described;
+        phrases.push_back(cur);
+      }
+      described = -1;
+    }
     cur = Phrase{};
   };
   auto start = [&] {
@@ -273,10 +292,14 @@ Analysis Understanding::analyse(std::string_view text, std::string lang,
     }
     if (t.boundary || t.word_class == WordClass::Conjunction) {
       close();
-      if (t.boundary) pending = nullptr;
+      if (t.boundary) pending = nullptr, described = -1;
       continue;
     }
     switch (t.word_class) {
+      case WordClass::Relative:
+        close();
+        described = phrases.empty() ? -1 : static_cast<int>(phrases.size()) - 1;
+        break;
       case WordClass::DestMarker:
       case WordClass::SourceMarker:
       case WordClass::ObjectMarker:
@@ -295,6 +318,7 @@ Analysis Understanding::analyse(std::string_view text, std::string lang,
       case WordClass::ForgetVerb:
       case WordClass::OtherVerb:
         close();
+        described = -1;
         if (t.word_class == WordClass::OtherVerb) {
           other_verbs.push_back(&t);
         } else if (!verb) {
@@ -351,6 +375,23 @@ Analysis Understanding::analyse(std::string_view text, std::string lang,
     if (of && before.role == "destination" && before.head_class() != WordClass::Container &&
         (hc == WordClass::Object || hc == WordClass::Category))
       p.role = "reference";
+  }
+  // "the apple that is on the left into the right basket": a place in a relative clause
+  // about the object says where it lies when another phrase says where it goes (not
+  // "on the left" after "in the basket", which places the basket).
+  for (std::size_t k = 0; k < phrases.size(); ++k) {
+    Phrase& p = phrases[k];
+    if (p.describes < 0 || p.role != "destination" ||
+        phrases[static_cast<std::size_t>(p.describes)].role != "object")
+      continue;
+    const bool container = p.head_class() == WordClass::Container;
+    bool elsewhere = false;
+    for (std::size_t j = 0; j < phrases.size(); ++j)
+      elsewhere = elsewhere || (j != k && phrases[j].role == "destination" &&
+                                !(container && j == k + 1 && !phrases[j].head_class()));
+    if (!elsewhere) continue;
+    p.role = "locality";
+    a.notes.push_back("the location of the object to sort is not used");
   }
   auto find_role = [&](const char* role) -> Phrase* {
     for (Phrase& p : phrases)
@@ -423,6 +464,17 @@ Analysis Understanding::analyse(std::string_view text, std::string lang,
       cmd.intent = Intent::Sort;
     } else if (!other_verbs.empty()) {
       a.notes.push_back("'" + other_verbs.back()->surface + "' is not an action of this cell");
+    }
+  }
+  if (cmd.intent == Intent::Sort) {
+    const auto negation = std::find_if(kept.begin(), kept.end(), [](const Token& t) {
+      return t.known && t.word_class == WordClass::Negation;
+    });
+    if (negation != kept.end()) {
+      // Sorting what the user excluded would do the opposite of what was asked.
+      cmd.intent = Intent::Unknown;
+      a.notes.push_back("'" + negation->surface +
+                        "': a rule names the objects to sort and cannot exclude any");
     }
   }
   if (cmd.intent != Intent::Sort) {

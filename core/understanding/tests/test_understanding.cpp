@@ -159,6 +159,55 @@ TEST_CASE("destinations: by location only, by container, sizes") {
   CHECK(c.destination.location == std::string("front"));
 }
 
+TEST_CASE("a relative clause describes the phrase before it") {
+  for (const char* text : {"put the apples that are red in the left basket",
+                           "apples which are red go to the basket on the left"}) {
+    INFO(text);
+    const auto c = parse(text);
+    CHECK(c.object.name == std::string("apple"));
+    CHECK(c.object.colour == std::string("red"));
+    CHECK(c.object.quantity == kQuantityAll);
+    CHECK(c.destination.location == std::string("left"));
+    CHECK(c.complete);
+  }
+  auto c = parse("move the apples which are small and green to the back");
+  CHECK(c.object.size == std::string("small"));
+  CHECK(c.object.colour == std::string("green"));
+  // Where the object lies is not where it goes.
+  for (const char* text : {"put the apple that is on the left into the right basket",
+                           "put the apple that is on the left to the right"}) {
+    INFO(text);
+    const auto a = nlu().analyse(text);
+    CHECK(a.command.destination.location == std::string("right"));
+    CHECK(a.command.complete);
+    CHECK(std::find(a.notes.begin(), a.notes.end(),
+                    "the location of the object to sort is not used") != a.notes.end());
+  }
+  // A clause about the destination, or the only place named, is the destination.
+  for (const char* text : {"put the apples in the basket that is on the left",
+                           "put the apples that are there in the basket on the left"}) {
+    INFO(text);
+    c = parse(text);
+    CHECK(c.destination.name == std::string("basket"));
+    CHECK(c.destination.location == std::string("left"));
+  }
+}
+
+TEST_CASE("a command that excludes objects is not a rule") {
+  for (const char* text : {"put the apples that are not red in the left basket",
+                           "don't put the bananas in the left basket",
+                           "put all apples except the red ones on the left",
+                           "不要把红苹果放到左边的篮子里", "除了红苹果以外，把苹果放到左边"}) {
+    INFO(text);
+    const auto a = nlu().analyse(text);
+    CHECK(a.command.intent == Intent::Unknown);
+    CHECK_FALSE(a.command.object.name.has_value());
+    CHECK_FALSE(a.command.complete);
+    CHECK_FALSE(a.notes.empty());
+  }
+  CHECK(parse("stop, don't move").intent == Intent::Stop);
+}
+
 TEST_CASE("intents besides sorting") {
   CHECK(parse("stop").intent == Intent::Stop);
   CHECK(parse("Stop now, please!").intent == Intent::Stop);

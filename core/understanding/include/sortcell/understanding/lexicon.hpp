@@ -41,6 +41,8 @@ enum class WordClass {
   Postposition,  // 里, 上: closes a destination phrase in Chinese
   Conjunction,   // and, then
   Pronoun,       // it, them
+  Relative,      // that are, which is: what follows describes the phrase before
+  Negation,      // not, except, 不要: a rule cannot exclude objects
   Drop,          // please, carefully, 请, 帮我: removed before the syntax analysis
 };
 const char* to_string(WordClass word_class);
