@@ -72,8 +72,8 @@ sizes:
 
 # Locations of the destination slots (the robot's left and right by default).
 locations:
-  left: [left, left hand, lefthand, left-hand, port]
-  right: [right, right hand, righthand, right-hand, starboard]
+  left: [left, left hand, lefthand, left-hand, port, leftward, leftwards]
+  right: [right, right hand, righthand, right-hand, starboard, rightward, rightwards]
   back: [back, rear, behind, far side, far end]
   front: [front, near side, near end]
 
@@ -86,7 +86,7 @@ surfaces: [table, board, desk, tabletop, table top, conveyor, belt, workspace, f
            door, handle, lid, switch, button, lamp, light, lightbulb, light bulb, led, wall, shelf]
 
 quantities:
-  all: [all, every, each, both, all of, each of, every single, whole]
+  all: [all, every, each, both, all of, each of, every single, whole, rest of, remaining]
   one: [a, an, single]
   definite: [the, this, that, these, those]
 

@@ -283,13 +283,23 @@ Analysis Understanding::analyse(std::string_view text, std::string lang,
       }
       continue;
     }
-    // "black and blue sneakers": a conjunction between modifiers keeps the phrase open.
+    // "black and blue sneakers": a conjunction between modifiers keeps the phrase open;
+    // a place ("on the left and pears on the right") is complete before a noun.
     if (t.word_class == WordClass::Conjunction && !cur.head && !cur.unknown_head &&
         !cur.modifiers.empty()) {
       const Token* next = next_known(k);
-      if (next && !next->boundary && (is_modifier(next->word_class) || is_head(next->word_class)))
+      const bool place = cur.marker && cur.has(WordClass::Location);
+      if (next && !next->boundary &&
+          (is_modifier(next->word_class) || (is_head(next->word_class) && !place)))
         continue;
     }
+    // "two of the apples": a partitive "of" after a count belongs to its phrase.
+    if (t.word_class == WordClass::SourceMarker && t.surface == "of" && !cur.head &&
+        !cur.unknown_head && !cur.modifiers.empty() &&
+        std::all_of(cur.modifiers.begin(), cur.modifiers.end(), [](const Token* m) {
+          return m->word_class == WordClass::Quantity || m->word_class == WordClass::Number;
+        }))
+      continue;
     if (t.boundary || t.word_class == WordClass::Conjunction) {
       close();
       if (t.boundary) pending = nullptr, described = -1;

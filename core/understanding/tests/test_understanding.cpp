@@ -125,6 +125,13 @@ TEST_CASE("quantities") {
   CHECK(parse_json("put the apple left")["object"]["quantity"] == "one");
   CHECK(parse_json("put all apples left")["object"]["quantity"] == "all");
   CHECK(parse_json("sort fruit")["object"]["quantity"].is_null());
+  // A count before "of" counts the phrase after it.
+  auto c = parse("put two of the apples on the right");
+  CHECK(c.object.name == std::string("apple"));
+  CHECK(c.object.quantity == 2);
+  CHECK(c.complete);
+  CHECK(parse("put one of the red apples left").object.colour == std::string("red"));
+  CHECK(parse("put the rest of the apples left").object.quantity == kQuantityAll);
 }
 
 TEST_CASE("orange is a colour before a noun, else the fruit") {
@@ -154,6 +161,17 @@ TEST_CASE("destinations: by location only, by container, sizes") {
   c = parse("move the small bananas from the table to the front");
   CHECK(c.object.size == std::string("small"));
   CHECK(c.destination.location == std::string("front"));
+  c = parse("move red apples leftwards");
+  CHECK(c.destination.location == std::string("left"));
+  // A place is complete before the next noun: the pears are a second object, not a
+  // destination named "pear".
+  const auto a = nlu().analyse("put apples on the left and pears on the right");
+  CHECK(a.command.object.name == std::string("apple"));
+  CHECK(a.command.destination.location == std::string("left"));
+  CHECK_FALSE(a.command.destination.name.has_value());
+  c = parse("put the apples in the left and right baskets");
+  CHECK(c.destination.name == std::string("basket"));
+  CHECK(c.destination.location == std::string("left"));
   c = parse("把小香蕉放到前面");
   CHECK(c.object.size == std::string("small"));
   CHECK(c.destination.location == std::string("front"));
