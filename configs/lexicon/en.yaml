@@ -86,9 +86,10 @@ surfaces: [table, board, desk, tabletop, table top, conveyor, belt, workspace, f
            door, handle, lid, switch, button, lamp, light, lightbulb, light bulb, led, wall, shelf]
 
 quantities:
-  all: [all, every, each, both, all of, each of, every single, whole, rest of, remaining]
+  all: [all, every, each, both, all of, each of, every single, whole, rest of, remaining,
+        these, those]
   one: [a, an, single]
-  definite: [the, this, that, these, those]
+  definite: [the, this, that]
 
 numbers:
   0: [zero, none]
@@ -164,7 +165,9 @@ markers:
 
 conjunctions: [and, then, and then, after that, also, as well as]
 
-pronouns: [it, them, they, those ones, these ones, ones]
+pronouns:
+  singular: [it]
+  plural: [them, they, those ones, these ones, ones]
 
 # Relative clauses: "the apples that are red" gives the apples the colour; "the apple
 # that is on the left" places the object, not the destination.

@@ -115,7 +115,9 @@ markers:
 
 conjunctions: [和, 跟, 与, 及, 以及, 还有, 然后, 再, 并且, 并]
 
-pronouns: [它, 它们, 他们]
+pronouns:
+  singular: [它]
+  plural: [它们, 他们]
 
 # A rule cannot exclude objects: a command holding one of these is not a rule.
 negations: [不, 不要, 别, 不是, 不用, 除了, 以外, 之外]

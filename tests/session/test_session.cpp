@@ -131,6 +131,26 @@ TEST_CASE("the three demonstration scenes, one rule base") {
   CHECK(s3.rules_json.size() == 3);
 }
 
+TEST_CASE("one turn with two commands makes two rules") {
+  TempDir state{"sortcell-session"};
+  const auto script = state.path / "turns.txt";
+  std::ofstream(script) << "Put the apples that are red in the left basket and the green ones in "
+                           "the right basket.\n";
+  const auto report = run_session({.config = kSource / "configs/fruit_cell.yaml",
+                                   .state_dir = state.path / "state",
+                                   .script = script,
+                                   .world = kSource / "configs/worlds/paper.yaml"});
+  INFO(report.to_json());
+  const auto lines = robot_lines(report);
+  REQUIRE(lines.size() == 4);
+  CHECK(lines[1] == "Okay.");
+  CHECK(lines[2] == "Okay.");
+  CHECK(lines[3] == "Sorting is completed.");
+  CHECK(placement(report).at("apple/red").at("left") == 3);
+  CHECK(placement(report).at("apple/green").at("right") == 2);
+  CHECK(report.rules_json.size() == 2);
+}
+
 TEST_CASE(
     "an object not on the table gets guidance naming what is there, and the session goes on") {
   TempDir state{"sortcell-session"};

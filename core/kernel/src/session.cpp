@@ -328,10 +328,11 @@ struct Session::Impl {
   }
 
   // A user turn as a command, in the cell's viewpoint (whose left is left).
-  Command understand(const std::string& text) {
+  std::vector<Command> understand_all(const std::string& text) {
     const auto viewpoint = understanding::viewpoint_from_string(cell.geometry().viewpoint);
-    return understanding->understand(text, options.language, viewpoint);
+    return understanding->understand_all(text, options.language, viewpoint);
   }
+  Command understand(const std::string& text) { return understand_all(text).front(); }
 
   Result<Utterance> next_turn() {
     if (heard_while_moving.empty()) return speech->listen();
@@ -392,9 +393,13 @@ struct Session::Impl {
         continue;
       }
       report.transcript.push_back({"user", heard->text});
-      Command command = understand(heard->text);
-      if (options.language == "auto") language = command.language;
-      if (!respond(command, *map)) break;
+      // "apples on the left and pears on the right": each command in turn.
+      bool going = true;
+      for (const Command& command : understand_all(heard->text)) {
+        if (options.language == "auto") language = command.language;
+        if (!(going = respond(command, *map))) break;
+      }
+      if (!going) break;
     }
     return finish();
   }

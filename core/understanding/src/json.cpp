@@ -70,6 +70,8 @@ std::string analysis_to_json(const Analysis& analysis, bool with_tree) {
   j["unknown"] = analysis.unknown;
   j["corrected"] = analysis.corrected;
   j["notes"] = analysis.notes;
+  j["then"] = json::array();
+  for (const Command& c : analysis.then) j["then"].push_back(command_object(c));
   if (with_tree) j["tree"] = tree_json(analysis.tree);
   return dump(j);
 }

@@ -295,7 +295,18 @@ Result<Lexicon> load_lexicon(const std::filesystem::path& path) {
     } else if (key == "conjunctions") {
       loader.words(node, C::Conjunction, {});
     } else if (key == "pronouns") {
-      loader.words(node, C::Pronoun, {});
+      // A list (each pronoun singular), or singular / plural -> [words].
+      if (node.IsMap()) {
+        for (const auto& number : node) {
+          const std::string n = number.first.Scalar();
+          if (n == "singular" || n == "plural")
+            loader.words(number.second, C::Pronoun, n);
+          else
+            loader.problem(number.first, "unknown key '" + n + "', expected singular or plural");
+        }
+      } else {
+        loader.words(node, C::Pronoun, "singular");
+      }
     } else if (key == "relatives") {
       loader.words(node, C::Relative, {});
     } else if (key == "negations") {

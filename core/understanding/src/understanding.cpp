@@ -101,7 +101,10 @@ struct Phrase {
     if (unknown_head) return WordClass::Object;
     return std::nullopt;
   }
-  bool plural() const { return head && head->plural; }
+  bool plural() const {
+    return head &&
+           (head->plural || (head->word_class == WordClass::Pronoun && head->value == "plural"));
+  }
   // Only colours and sizes: "red" in "the apples that are red".
   bool attributes_only() const {
     return !head && !unknown_head && !marker && !modifiers.empty() &&
@@ -168,46 +171,92 @@ std::vector<Token> Understanding::tokenise(std::string_view text,
   return lex_english(text, lexicon("en"), *en_spelling_, nullptr);
 }
 
-Analysis Understanding::analyse(std::string_view text, std::string lang,
-                                Viewpoint viewpoint) const {
-  Analysis a;
-  Command& cmd = a.command;
-  cmd.text = std::string(text);
-  cmd.language = pick_language(text, lang);
-  a.tokens = cmd.language == "zh"
-                 ? lex_chinese(text, lexicon("zh"), lexicon("en"), *en_spelling_, &a.corrected)
-                 : lex_english(text, lexicon("en"), *en_spelling_, &a.corrected);
+namespace {
 
-  // Syntax pre-processing: drop irrelevant modifiers; classifiers belong to their number.
-  std::vector<Token> kept;
-  for (const Token& t : a.tokens) {
-    if (!t.known) {
-      a.unknown.push_back(t.surface);
-      kept.push_back(t);
-    } else if (t.boundary) {
-      kept.push_back(t);
-    } else if (t.word_class == WordClass::Drop) {
-      a.dropped.push_back(t.surface);
-    } else if (t.word_class != WordClass::Classifier) {
-      kept.push_back(t);
+const Token* next_known_token(const std::vector<Token>& kept, std::size_t k) {
+  for (std::size_t j = k + 1; j < kept.size(); ++j)
+    if (kept[j].known) return &kept[j];
+  return nullptr;
+}
+
+struct ClauseAnalysis {
+  Command command;
+  std::vector<ObjectSpec> also;  // further objects for the same destination
+  SyntaxTree tree;
+  std::vector<std::string> notes;
+};
+
+// "put the apples on the left and the pears on the right" holds two commands. A
+// conjunction or a comma ends a clause where the words before it name an object and a
+// place, and the words after it describe an object and name a place. A place in a
+// relative clause ("the apple that is on the left and the pear ...") may be where the
+// object lies, so it does not count.
+std::vector<std::pair<std::size_t, std::size_t>> clauses(const std::vector<Token>& kept) {
+  auto is = [](const Token& t, std::initializer_list<WordClass> classes) {
+    return t.known && std::find(classes.begin(), classes.end(), t.word_class) != classes.end();
+  };
+  auto place = [&](const Token& t) {
+    return is(t, {WordClass::Location, WordClass::Container, WordClass::LocalityNoun});
+  };
+  auto names = [&](const Token& t) { return is(t, {WordClass::Object, WordClass::Category}); };
+  auto describes = [&](const Token& t) {
+    return names(t) || is(t, {WordClass::Pronoun, WordClass::Colour, WordClass::Size});
+  };
+  auto holds = [&](std::size_t begin, std::size_t end, auto&& test) {
+    return std::any_of(kept.begin() + static_cast<std::ptrdiff_t>(begin),
+                       kept.begin() + static_cast<std::ptrdiff_t>(end), test);
+  };
+  // A place outside relative clauses, whose first phrase ends at the next marker or verb.
+  auto own_place = [&](std::size_t begin, std::size_t end) {
+    bool relative = false, started = false;
+    for (std::size_t k = begin; k < end; ++k) {
+      const Token& t = kept[k];
+      const bool opens = is(t, {WordClass::DestMarker, WordClass::SourceMarker,
+                                WordClass::PlaceVerb, WordClass::OtherVerb});
+      if (is(t, {WordClass::Relative})) {
+        relative = true, started = false;
+        continue;
+      }
+      if (relative && started && opens) relative = false;
+      if (relative) started = started || !opens;
+      if (!relative && place(t)) return true;
+    }
+    return false;
+  };
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  std::size_t begin = 0;
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    const Token& t = kept[k];
+    if (!(t.boundary || is(t, {WordClass::Conjunction}))) continue;
+    if (holds(begin, k, names) && own_place(begin, k) && holds(k + 1, kept.size(), describes) &&
+        holds(k + 1, kept.size(), place)) {
+      out.emplace_back(begin, k);
+      begin = k + 1;
     }
   }
-  auto next_known = [&](std::size_t k) -> const Token* {
-    for (std::size_t j = k + 1; j < kept.size(); ++j)
-      if (kept[j].known) return &kept[j];
-    return nullptr;
-  };
-  // "orange" is a colour when it modifies a noun, else the fruit.
-  for (std::size_t k = 0; k < kept.size(); ++k) {
-    Token& t = kept[k];
-    if (!(has_reading(t, WordClass::Colour) && has_reading(t, WordClass::Object))) continue;
-    const Token* next = next_known(k);
-    const bool modifies = next && !next->boundary &&
-                          (is_head(next->word_class) || next->word_class == WordClass::Colour ||
-                           next->word_class == WordClass::Size);
-    choose_reading(t, modifies ? WordClass::Colour : WordClass::Object);
-  }
+  out.emplace_back(begin, kept.size());
+  return out;
+}
 
+// The words of tokens [begin, end), for a rule's text.
+std::string clause_text(const std::vector<Token>& tokens, std::size_t begin, std::size_t end,
+                        const std::string& language) {
+  std::string out;
+  for (std::size_t i = begin; i < end; ++i) {
+    if (tokens[i].boundary) continue;
+    if (!out.empty() && language != "zh") out += ' ';
+    out += tokens[i].surface;
+  }
+  return out;
+}
+
+// The command of one clause: its phrases, their roles, the intent.
+ClauseAnalysis analyse_clause(const std::vector<Token>& kept, const std::string& language,
+                              Viewpoint viewpoint) {
+  ClauseAnalysis out;
+  Command& cmd = out.command;
+  cmd.language = language;
+  auto next_known = [&](std::size_t k) { return next_known_token(kept, k); };
   auto any = [&](WordClass c, const char* value = nullptr) {
     return std::any_of(kept.begin(), kept.end(), [&](const Token& t) {
       return t.known && t.word_class == c && (!value || t.value == value);
@@ -401,7 +450,7 @@ Analysis Understanding::analyse(std::string_view text, std::string lang,
                                 !(container && j == k + 1 && !phrases[j].head_class()));
     if (!elsewhere) continue;
     p.role = "locality";
-    a.notes.push_back("the location of the object to sort is not used");
+    out.notes.push_back("the location of the object to sort is not used");
   }
   auto find_role = [&](const char* role) -> Phrase* {
     for (Phrase& p : phrases)
@@ -421,26 +470,27 @@ Analysis Understanding::analyse(std::string_view text, std::string lang,
     }
   }
 
+  auto object_of = [&](const Phrase& p) {
+    ObjectSpec spec;
+    if (p.head && p.head->word_class != WordClass::Pronoun) {  // a pronoun names nothing
+      spec.name = p.head->value;
+    } else if (p.unknown_head) {
+      spec.name = unknown_lemma(*p.unknown_head);
+      out.notes.push_back("'" + p.unknown_head->surface + "' is not a known object");
+    }
+    spec.colour = p.first(WordClass::Colour);
+    spec.size = p.first(WordClass::Size);
+    spec.quantity = quantity_of(p);
+    if (p.has(WordClass::Location))
+      out.notes.push_back("the location of the object to sort is not used");
+    return spec;
+  };
   Phrase* object = find_role("object");
   Phrase* destination = find_role("destination");
-  if (object) {
-    if (object->head) {
-      cmd.object.name = object->head->value;
-    } else if (object->unknown_head) {
-      cmd.object.name = unknown_lemma(*object->unknown_head);
-      a.notes.push_back("'" + object->unknown_head->surface + "' is not a known object");
-    }
-    cmd.object.colour = object->first(WordClass::Colour);
-    cmd.object.size = object->first(WordClass::Size);
-    cmd.object.quantity = quantity_of(*object);
-    if (object->has(WordClass::Location))
-      a.notes.push_back("the location of the object to sort is not used");
-    if (object->head && object->head->word_class == WordClass::Pronoun && !object->head->plural)
-      cmd.object.name.reset();
-  }
-  const auto objects = std::count_if(phrases.begin(), phrases.end(),
-                                     [](const Phrase& p) { return p.role == "object"; });
-  if (objects > 1) a.notes.push_back("several objects were named; a rule takes the first one");
+  if (object) cmd.object = object_of(*object);
+  // "put the apples and the pears on the left": one command each, to one place.
+  for (const Phrase& p : phrases)
+    if (&p != object && p.role == "object") out.also.push_back(object_of(p));
   // A quantity standing alone ("红苹果都放到...") counts for the object.
   for (const Phrase& p : phrases) {
     if (p.role != "other" || p.head || !object || cmd.object.quantity) continue;
@@ -458,10 +508,10 @@ Analysis Understanding::analyse(std::string_view text, std::string lang,
     if (const Phrase* reference = find_role("reference"); reference && !cmd.destination.name) {
       cmd.destination.name =
           reference->head ? reference->head->value : unknown_lemma(*reference->unknown_head);
-      a.notes.push_back("the destination is given relative to '" + *cmd.destination.name + "'");
+      out.notes.push_back("the destination is given relative to '" + *cmd.destination.name + "'");
     }
     if (destination->has(WordClass::Colour))
-      a.notes.push_back("the colour of the destination is not used");
+      out.notes.push_back("the colour of the destination is not used");
     if (cmd.destination.location)
       cmd.destination.location = swap_side(*cmd.destination.location, viewpoint);
   }
@@ -473,7 +523,7 @@ Analysis Understanding::analyse(std::string_view text, std::string lang,
     if (placing || (other_verbs.empty() && !guessed && (object || destination))) {
       cmd.intent = Intent::Sort;
     } else if (!other_verbs.empty()) {
-      a.notes.push_back("'" + other_verbs.back()->surface + "' is not an action of this cell");
+      out.notes.push_back("'" + other_verbs.back()->surface + "' is not an action of this cell");
     }
   }
   if (cmd.intent == Intent::Sort) {
@@ -483,8 +533,8 @@ Analysis Understanding::analyse(std::string_view text, std::string lang,
     if (negation != kept.end()) {
       // Sorting what the user excluded would do the opposite of what was asked.
       cmd.intent = Intent::Unknown;
-      a.notes.push_back("'" + negation->surface +
-                        "': a rule names the objects to sort and cannot exclude any");
+      out.notes.push_back("'" + negation->surface +
+                          "': a rule names the objects to sort and cannot exclude any");
     }
   }
   if (cmd.intent != Intent::Sort) {
@@ -494,13 +544,13 @@ Analysis Understanding::analyse(std::string_view text, std::string lang,
   cmd.complete = cmd.intent == Intent::Sort && cmd.object.name && cmd.destination.location;
 
   // The syntax tree: the verb as root, noun phrases as its children.
-  a.tree.kind = "command";
+  out.tree.kind = "command";
   if (verb) {
-    a.tree.word = verb->surface;
-    a.tree.value = verb->value;
+    out.tree.word = verb->surface;
+    out.tree.value = verb->value;
   }
   for (const Token* v : other_verbs)
-    a.tree.children.push_back({"verb", "other", v->surface, v->value, {}});
+    out.tree.children.push_back({"verb", "other", v->surface, v->value, {}});
   for (const Phrase& p : phrases) {
     SyntaxNode np{"np", p.role, "", "", {}};
     if (p.head) np.word = p.head->surface, np.value = p.head->value;
@@ -510,14 +560,97 @@ Analysis Understanding::analyse(std::string_view text, std::string lang,
       np.children.push_back({"marker", to_string(p.marker->word_class), p.marker->surface, "", {}});
     for (const Token* m : p.modifiers)
       np.children.push_back({modifier_kind(m->word_class), "", m->surface, m->value, {}});
-    a.tree.children.push_back(std::move(np));
+    out.tree.children.push_back(std::move(np));
   }
+  return out;
+}
+
+}  // namespace
+
+Analysis Understanding::analyse(std::string_view text, std::string lang,
+                                Viewpoint viewpoint) const {
+  Analysis a;
+  const std::string language = pick_language(text, lang);
+  a.tokens = language == "zh"
+                 ? lex_chinese(text, lexicon("zh"), lexicon("en"), *en_spelling_, &a.corrected)
+                 : lex_english(text, lexicon("en"), *en_spelling_, &a.corrected);
+
+  // Syntax pre-processing: drop irrelevant modifiers; classifiers belong to their number.
+  std::vector<Token> kept;
+  std::vector<std::size_t> origin;  // kept[i] is a.tokens[origin[i]]
+  for (std::size_t i = 0; i < a.tokens.size(); ++i) {
+    const Token& t = a.tokens[i];
+    if (!t.known) {
+      a.unknown.push_back(t.surface);
+    } else if (t.word_class == WordClass::Drop && !t.boundary) {
+      a.dropped.push_back(t.surface);
+      continue;
+    } else if (t.word_class == WordClass::Classifier && !t.boundary) {
+      continue;
+    }
+    kept.push_back(t);
+    origin.push_back(i);
+  }
+  // "orange" is a colour when it modifies a noun, else the fruit.
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    Token& t = kept[k];
+    if (!(has_reading(t, WordClass::Colour) && has_reading(t, WordClass::Object))) continue;
+    const Token* next = next_known_token(kept, k);
+    const bool modifies = next && !next->boundary &&
+                          (is_head(next->word_class) || next->word_class == WordClass::Colour ||
+                           next->word_class == WordClass::Size);
+    choose_reading(t, modifies ? WordClass::Colour : WordClass::Object);
+  }
+
+  const auto spans = clauses(kept);
+  std::vector<Command> commands;
+  std::optional<std::string> named;  // the last object named: "the green ones" are of it
+  auto add = [&](Command cmd) {
+    if (cmd.intent == Intent::Sort) {
+      if (!cmd.object.name) cmd.object.name = named;
+      named = cmd.object.name;
+      cmd.complete = cmd.object.name && cmd.destination.location;
+    }
+    commands.push_back(std::move(cmd));
+  };
+  for (std::size_t c = 0; c < spans.size(); ++c) {
+    const auto [begin, end] = spans[c];
+    ClauseAnalysis clause =
+        analyse_clause(std::vector<Token>(kept.begin() + static_cast<std::ptrdiff_t>(begin),
+                                          kept.begin() + static_cast<std::ptrdiff_t>(end)),
+                       language, viewpoint);
+    clause.command.text =
+        spans.size() == 1
+            ? std::string(text)
+            : clause_text(a.tokens, origin[begin],
+                          end < origin.size() ? origin[end] : a.tokens.size(), language);
+    a.notes.insert(a.notes.end(), clause.notes.begin(), clause.notes.end());
+    if (c == 0) a.tree = std::move(clause.tree);
+    add(clause.command);
+    if (clause.command.intent != Intent::Sort) continue;
+    for (ObjectSpec& spec : clause.also) {
+      Command more = clause.command;
+      more.object = std::move(spec);
+      add(std::move(more));
+    }
+  }
+  a.command = std::move(commands.front());
+  a.then.assign(std::make_move_iterator(commands.begin() + 1),
+                std::make_move_iterator(commands.end()));
   return a;
 }
 
 Command Understanding::understand(std::string_view text, std::string lang,
                                   Viewpoint viewpoint) const {
   return analyse(text, std::move(lang), viewpoint).command;
+}
+
+std::vector<Command> Understanding::understand_all(std::string_view text, std::string lang,
+                                                   Viewpoint viewpoint) const {
+  Analysis a = analyse(text, std::move(lang), viewpoint);
+  std::vector<Command> out{std::move(a.command)};
+  for (Command& c : a.then) out.push_back(std::move(c));
+  return out;
 }
 
 SyntaxTree Understanding::tree(std::string_view text, std::string lang) const {

@@ -63,6 +63,22 @@ TEST_CASE("bad lexicon files are reported with file, line and column") {
   TempFile broken("language: en\ncolours: [\n");
   CHECK_FALSE(load_lexicon(broken.path).ok());
   CHECK_FALSE(load_lexicon("/no/such/lexicon.yaml").ok());
+  TempFile pronouns("language: en\npronouns:\n  singular: [it]\n  dual: [both of them]\n");
+  r = load_lexicon(pronouns.path);
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.message() ==
+        pronouns.path.string() + ":4:3: error: unknown key 'dual', expected singular or plural");
+}
+
+TEST_CASE("pronouns: a list is singular, a map says which are plural") {
+  TempFile list("language: en\npronouns: [it, them]\n");
+  auto r = load_lexicon(list.path);
+  REQUIRE(r.ok());
+  for (const auto& e : r->entries(WordClass::Pronoun)) CHECK(e.value == "singular");
+  bool ones = false;
+  for (const auto& e : nlu().lexicon("en").entries(WordClass::Pronoun))
+    ones |= e.surface == "ones" && e.value == "plural";
+  CHECK(ones);
 }
 
 TEST_CASE("English tokens: case, punctuation, contractions, phrases and plurals") {

@@ -211,6 +211,49 @@ TEST_CASE("a relative clause describes the phrase before it") {
   }
 }
 
+TEST_CASE("several commands in one text") {
+  auto all = nlu().understand_all("put the apples on the left and the pears on the right");
+  REQUIRE(all.size() == 2);
+  CHECK(all[0].object.name == std::string("apple"));
+  CHECK(all[0].destination.location == std::string("left"));
+  CHECK(all[0].text == "put the apples on the left");
+  CHECK(all[1].object.name == std::string("pear"));
+  CHECK(all[1].destination.location == std::string("right"));
+  CHECK(all[1].complete);
+  // An object without a name is the one named before; a plural pronoun counts all.
+  all = nlu().understand_all(
+      "put the red apples in the left basket and the green ones in the right basket");
+  REQUIRE(all.size() == 2);
+  CHECK(all[1].object.name == std::string("apple"));
+  CHECK(all[1].object.colour == std::string("green"));
+  CHECK(all[1].object.quantity == kQuantityAll);
+  CHECK(all[1].destination.name == std::string("basket"));
+  CHECK(nlu().understand_all("red apples left, green apples right, lemons to the back").size() ==
+        3);
+  all = nlu().understand_all("把红苹果放到左边，把绿苹果放到右边");
+  REQUIRE(all.size() == 2);
+  CHECK(all[1].object.colour == std::string("green"));
+  CHECK(all[1].destination.location == std::string("right"));
+  // Several objects for one place: one command each.
+  all = nlu().understand_all("put the apples and the pears on the left");
+  REQUIRE(all.size() == 2);
+  CHECK(all[1].object.name == std::string("pear"));
+  CHECK(all[1].destination.location == std::string("left"));
+  // One command: modifiers joined by "and", a stop, a relative clause's place.
+  for (const char* text :
+       {"put the apples in the left and right baskets", "put the apples on the left and then stop",
+        "Place all red apples in the left basket."})
+    CHECK(nlu().understand_all(text).size() == 1);
+  CHECK(nlu()
+            .understand_all("put the apple that is on the left and the pear in the right basket")
+            .back()
+            .destination.location == std::string("right"));
+  const auto j =
+      nlohmann::json::parse(analysis_to_json(nlu().analyse("apples left and pears right"), false));
+  REQUIRE(j["then"].size() == 1);
+  CHECK(j["then"][0]["object"]["name"] == "pear");
+}
+
 TEST_CASE("a command that excludes objects is not a rule") {
   for (const char* text : {"put the apples that are not red in the left basket",
                            "don't put the bananas in the left basket",

@@ -56,6 +56,7 @@ using SyntaxTree = SyntaxNode;
 
 struct Analysis {
   Command command;
+  std::vector<Command> then;  // the text's further commands ("... and the pears on the right")
   SyntaxNode tree;
   std::vector<Token> tokens;                     // after lexical analysis
   std::vector<std::string> dropped;              // removed by the syntax pre-processing
@@ -72,6 +73,9 @@ class Understanding {
   // lang: auto | en | zh. auto: text with CJK characters is Chinese.
   Command understand(std::string_view text, std::string lang = "auto",
                      Viewpoint viewpoint = Viewpoint::Robot) const;
+  // Every command of the text, in order: `command`, then `then`.
+  std::vector<Command> understand_all(std::string_view text, std::string lang = "auto",
+                                      Viewpoint viewpoint = Viewpoint::Robot) const;
   SyntaxTree tree(std::string_view text, std::string lang = "auto") const;
   Analysis analyse(std::string_view text, std::string lang = "auto",
                    Viewpoint viewpoint = Viewpoint::Robot) const;
