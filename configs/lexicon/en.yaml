@@ -135,7 +135,8 @@ verbs:
   place: [put, place, move, sort, set, lay, drop, bring, take, carry, transfer, pack, store,
           throw, toss, deliver, load, deposit, stash, relocate, shift, push, slide, go,
           pick, pick up, grab, grasp, fetch, get, collect, gather, separate, classify,
-          organise, organize, arrange, clean up, clear away, stow, fill, send, return, stack]
+          organise, organize, arrange, clean up, clear away, stow, fill, send, return, stack,
+          stick, dump, chuck, plop, tuck, hand]
   # Actions the cell does not perform: a command made only of these is unknown.
   other: [open, close, shut, rotate, turn, spin, lift, raise, press, switch, toggle, wipe,
           pour, cut, eat, wash, unstack, pull, flip, shake, hold, point, touch,

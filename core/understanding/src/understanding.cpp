@@ -491,10 +491,13 @@ ClauseAnalysis analyse_clause(const std::vector<Token>& kept, const std::string&
   // "put the apples and the pears on the left": one command each, to one place.
   for (const Phrase& p : phrases)
     if (&p != object && p.role == "object") out.also.push_back(object_of(p));
-  // A quantity standing alone ("红苹果都放到...") counts for the object.
+  // A quantity standing alone ("红苹果都放到...", "香蕉和梨都...") counts for the objects.
   for (const Phrase& p : phrases) {
-    if (p.role != "other" || p.head || !object || cmd.object.quantity) continue;
-    cmd.object.quantity = quantity_of(p);
+    if (p.role != "other" || p.head || !object) continue;
+    const auto standing = quantity_of(p);
+    if (!cmd.object.quantity) cmd.object.quantity = standing;
+    for (ObjectSpec& spec : out.also)
+      if (!spec.quantity) spec.quantity = standing;
   }
   if (destination) {
     if (destination->head && destination->head->word_class != WordClass::LocalityNoun)

@@ -239,6 +239,10 @@ TEST_CASE("several commands in one text") {
   REQUIRE(all.size() == 2);
   CHECK(all[1].object.name == std::string("pear"));
   CHECK(all[1].destination.location == std::string("left"));
+  all = nlu().understand_all("把香蕉和梨都放到右边");  // 都 counts for both
+  REQUIRE(all.size() == 2);
+  CHECK(all[0].object.quantity == kQuantityAll);
+  CHECK(all[1].object.quantity == kQuantityAll);
   // One command: modifiers joined by "and", a stop, a relative clause's place.
   for (const char* text :
        {"put the apples in the left and right baskets", "put the apples on the left and then stop",
