@@ -86,10 +86,10 @@ surfaces: [table, board, desk, tabletop, table top, conveyor, belt, workspace, f
            door, handle, lid, switch, button, lamp, light, lightbulb, light bulb, led, wall, shelf]
 
 quantities:
-  all: [all, every, each, both, all of, each of, every single, whole, rest of, remaining,
-        these, those]
+  all: [all, every, each, both, all of, each of, every single, whole, rest of, remaining]
   one: [a, an, single]
   definite: [the, this, that]
+  plural: [these, those]
 
 numbers:
   0: [zero, none]

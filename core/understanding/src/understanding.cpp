@@ -157,6 +157,9 @@ std::optional<int> quantity_of(const Phrase& p) {
     if (t->word_class != WordClass::Quantity) continue;
     if (t->value == "one") return 1;
     if (t->value == "definite") return p.plural() ? kQuantityAll : 1;
+    // "those": all of them, also with no noun ("those that are red"); a singular noun
+    // after it ("those plum", a slip of the tongue or of the decoder) is still one.
+    if (t->value == "plural") return p.plural() || !p.head ? kQuantityAll : 1;
   }
   if (p.plural()) return kQuantityAll;
   return std::nullopt;

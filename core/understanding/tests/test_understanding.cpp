@@ -132,6 +132,9 @@ TEST_CASE("quantities") {
   CHECK(c.complete);
   CHECK(parse("put one of the red apples left").object.colour == std::string("red"));
   CHECK(parse("put the rest of the apples left").object.quantity == kQuantityAll);
+  CHECK(parse("put those apples left").object.quantity == kQuantityAll);
+  CHECK(parse("put those that are red left").object.quantity == kQuantityAll);
+  CHECK(parse("put those plum left").object.quantity == 1);  // a slip: one plum
 }
 
 TEST_CASE("orange is a colour before a noun, else the fruit") {
