@@ -474,7 +474,8 @@ ClauseAnalysis analyse_clause(const std::vector<Token>& kept, const std::string&
   }
 
   auto object_of = [&](const Phrase& p) {
-    ObjectSpec spec;
+    std::vector<ObjectSpec> specs(1);
+    ObjectSpec& spec = specs.front();
     if (p.head && p.head->word_class != WordClass::Pronoun) {  // a pronoun names nothing
       spec.name = p.head->value;
     } else if (p.unknown_head) {
@@ -486,14 +487,30 @@ ClauseAnalysis analyse_clause(const std::vector<Token>& kept, const std::string&
     spec.quantity = quantity_of(p);
     if (p.has(WordClass::Location))
       out.notes.push_back("the location of the object to sort is not used");
-    return spec;
+    // "the red and the green apples": one object each colour (or size).
+    for (const Token* t : p.modifiers) {
+      const bool colour = t->word_class == WordClass::Colour;
+      if (!colour && t->word_class != WordClass::Size) continue;
+      const bool named = std::any_of(specs.begin(), specs.end(), [&](const ObjectSpec& o) {
+        return (colour ? o.colour : o.size) == t->value;
+      });
+      if (named) continue;
+      ObjectSpec other = specs.front();
+      (colour ? other.colour : other.size) = t->value;
+      specs.push_back(std::move(other));
+    }
+    return specs;
   };
   Phrase* object = find_role("object");
   Phrase* destination = find_role("destination");
-  if (object) cmd.object = object_of(*object);
   // "put the apples and the pears on the left": one command each, to one place.
-  for (const Phrase& p : phrases)
-    if (&p != object && p.role == "object") out.also.push_back(object_of(p));
+  for (Phrase& p : phrases) {
+    if (p.role != "object") continue;
+    auto specs = object_of(p);
+    auto first = specs.begin();
+    if (&p == object) cmd.object = *first++;
+    out.also.insert(out.also.end(), first, specs.end());
+  }
   // A quantity standing alone ("红苹果都放到...", "香蕉和梨都...") counts for the objects.
   for (const Phrase& p : phrases) {
     if (p.role != "other" || p.head || !object) continue;

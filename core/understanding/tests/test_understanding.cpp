@@ -242,6 +242,14 @@ TEST_CASE("several commands in one text") {
   REQUIRE(all.size() == 2);
   CHECK(all[1].object.name == std::string("pear"));
   CHECK(all[1].destination.location == std::string("left"));
+  // Several colours (or sizes) of one object: one command each.
+  all = nlu().understand_all("put the red and the green apples in the left basket");
+  REQUIRE(all.size() == 2);
+  CHECK(all[0].object.colour == std::string("red"));
+  CHECK(all[1].object.colour == std::string("green"));
+  CHECK(all[1].object.name == std::string("apple"));
+  CHECK(all[1].destination.location == std::string("left"));
+  CHECK(nlu().understand_all("put the big red apples on the left").size() == 1);
   all = nlu().understand_all("把香蕉和梨都放到右边");  // 都 counts for both
   REQUIRE(all.size() == 2);
   CHECK(all[0].object.quantity == kQuantityAll);
