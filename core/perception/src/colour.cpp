@@ -131,15 +131,42 @@ std::size_t histogram_bin(const Hsv& c, const ColourHistogramOptions& o) {
   return static_cast<std::size_t>(bin);
 }
 
+void add_colour_vote(std::vector<float>& hist, const Hsv& c, float weight,
+                     const ColourHistogramOptions& o) {
+  const std::size_t bin = histogram_bin(c, o);
+  const float chroma = c.s * c.v;  // max - min of the channels
+  const auto chromatic = static_cast<std::size_t>(o.hue_bins * o.sat_bins);
+  // A channel's noise n moves the hue by about 60 deg * sqrt(2) * n / chroma; the vote
+  // is spread evenly over the hues within sqrt(3) of that (a box of the same spread), at
+  // most 60 deg either side. One narrower than a quarter bin stays in its bin.
+  const float half =
+      o.colour_noise > 0.f && bin < chromatic
+          ? std::min(60.f, 1.7320508f * 84.852814f * o.colour_noise / std::max(chroma, 1e-3f))
+          : 0.f;
+  const float width = 360.f / static_cast<float>(o.hue_bins);
+  if (half < 0.25f * width) {
+    hist[bin] += weight;
+    return;
+  }
+  float* row = hist.data() + (bin - bin % static_cast<std::size_t>(o.hue_bins));
+  const float lo = c.h - half, hi = c.h + half, share = weight / (hi - lo);
+  int k = static_cast<int>(std::floor(lo / width));
+  for (float edge = static_cast<float>(k) * width; edge < hi; edge += width, ++k) {
+    const float overlap = std::min(hi, edge + width) - std::max(lo, edge);
+    const int wrapped = k < 0 ? k + o.hue_bins : k >= o.hue_bins ? k - o.hue_bins : k;
+    row[wrapped] += share * overlap;
+  }
+}
+
 std::vector<float> colour_histogram(const Cloud& cloud, const Indices& indices,
                                     const ColourHistogramOptions& o) {
   std::vector<float> hist(histogram_bins(o), 0.f);
   if (indices.empty()) return hist;
+  const float weight = 1.f / static_cast<float>(indices.size());
   for (int i : indices) {
     const auto& p = cloud[i];
-    hist[histogram_bin(to_hsv(p.r, p.g, p.b), o)] += 1.f;
+    add_colour_vote(hist, to_hsv(p.r, p.g, p.b), weight, o);
   }
-  for (auto& v : hist) v /= static_cast<float>(indices.size());
   return hist;
 }
 

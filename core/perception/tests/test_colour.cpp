@@ -1,5 +1,8 @@
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <numeric>
+
 #include "sortcell/perception/colour.hpp"
 
 using namespace sortcell::perception;
@@ -109,4 +112,45 @@ TEST_CASE("colour correction: identity, tone curve and gains, undone by the inve
   const auto direct = colour_histogram(original, all(original));
   REQUIRE(built.size() == direct.size());
   for (std::size_t b = 0; b < built.size(); ++b) CHECK(built[b] == doctest::Approx(direct[b]));
+}
+
+TEST_CASE("hue votes spread by the colour noise: a clean and a noisy dark patch alike") {
+  ColourHistogramOptions hard;
+  hard.hue_bins = 36;
+  ColourHistogramOptions soft = hard;
+  soft.colour_noise = 4.f / 255.f;
+  auto nonzero = [](const std::vector<float>& h) {
+    return std::count_if(h.begin(), h.end(), [](float v) { return v > 1e-6f; });
+  };
+  // One dark plum-coloured point: one bin, or several around its hue summing to one.
+  std::vector<float> one(histogram_bins(hard), 0.f), spread = one, bright = one;
+  const Hsv plum = to_hsv(60, 20, 35), red = to_hsv(220, 30, 30);
+  add_colour_vote(one, plum, 1.f, hard);
+  add_colour_vote(spread, plum, 1.f, soft);
+  add_colour_vote(bright, red, 1.f, soft);
+  CHECK(nonzero(one) == 1);
+  CHECK(nonzero(spread) >= 3);
+  CHECK(std::accumulate(spread.begin(), spread.end(), 0.f) == doctest::Approx(1.0));
+  CHECK(std::max_element(spread.begin(), spread.end()) - spread.begin() ==
+        std::max_element(one.begin(), one.end()) - one.begin());
+  CHECK(nonzero(bright) < nonzero(spread));  // chroma is what the hue's certainty rests on
+  // A patch and the same patch with up to 8 levels of channel noise.
+  sortcell::Cloud clean, noisy;
+  std::uint32_t state = 1;
+  auto jitter = [&](int v) {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<std::uint8_t>(std::clamp(v + static_cast<int>(state >> 28) - 8, 0, 255));
+  };
+  for (int i = 0; i < 400; ++i) {
+    pcl::PointXYZRGBA p;
+    p.r = 60, p.g = 20, p.b = 35;
+    clean.push_back(p);
+    p.r = jitter(60), p.g = jitter(20), p.b = jitter(35);
+    noisy.push_back(p);
+  }
+  const double hard_gap = histogram_distance(colour_histogram(clean, all(clean), hard),
+                                             colour_histogram(noisy, all(noisy), hard), hard);
+  const double soft_gap = histogram_distance(colour_histogram(clean, all(clean), soft),
+                                             colour_histogram(noisy, all(noisy), soft), soft);
+  CHECK(soft_gap < 0.75 * hard_gap);  // measured: 0.65
 }

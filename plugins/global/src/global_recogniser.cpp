@@ -143,6 +143,8 @@ class GlobalRecogniser final : public Recogniser {
                      "added to every size before the log ratio (m): thin extents are noisy"),
         param_double("colour_weight", 2.0, 0.0, 100.0, "weight of the colour histogram distance"),
         param_int("hue_bins", 36, 4, 72, "hue bins of the colour histogram (360 / bins degrees)"),
+        param_double("colour_noise", 0.0, 0.0, 0.2,
+                     "a colour channel's noise (0..1) each hue vote is spread by; 0 = one bin"),
         param_double("shape_weight", 1.0, 0.0, 100.0, "weight of the shape descriptor distance"),
         param_double("max_match_distance", 1.25, 0.01, 100.0,
                      "embedding distance above which the views do not name a cluster (it is "
@@ -362,6 +364,7 @@ class GlobalRecogniser final : public Recogniser {
     if (!kind) return kind.error();
     measure_.descriptor.kind = *kind;
     measure_.colour.hue_bins = static_cast<int>(p.get_int("hue_bins"));
+    measure_.colour.colour_noise = static_cast<float>(p.get_double("colour_noise"));
     measure_.descriptor.voxel = p.get_double("descriptor_voxel");
     measure_.descriptor.normal_radius = p.get_double("normal_radius");
     EmbeddingWeights weights;
@@ -524,8 +527,8 @@ class GlobalRecogniser final : public Recogniser {
         m = s.measurement;
         std::fill(m.colour.begin(), m.colour.end(), 0.f);
         for (const auto& p : s.sample)
-          m.colour[pp::histogram_bin(pp::to_hsv(t[0][p.r], t[1][p.g], t[2][p.b]),
-                                     measure_.colour)] += 1.f / static_cast<float>(s.sample.size());
+          pp::add_colour_vote(m.colour, pp::to_hsv(t[0][p.r], t[1][p.g], t[2][p.b]),
+                              1.f / static_cast<float>(s.sample.size()), measure_.colour);
         const auto near = views_.nearest(m, 1);
         total += near.empty() ? max_distance_ : std::min(near.front().distance, max_distance_);
       }

@@ -34,7 +34,7 @@ std::uint64_t cache_key(const scene::ModelLibrary& library, const ViewOptions& v
   }
   h.value(v.count), h.value(v.min_elevation_deg), h.value(v.distance), h.value(v.min_height);
   h.value(m.colour.hue_bins), h.value(m.colour.sat_bins), h.value(m.colour.grey_bins);
-  h.value(m.colour.grey_saturation), h.value(m.colour.black_value);
+  h.value(m.colour.grey_saturation), h.value(m.colour.black_value), h.value(m.colour.colour_noise);
   h.value(m.descriptor.kind), h.value(m.descriptor.voxel), h.value(m.descriptor.normal_radius);
   h.value(m.percentile);
   return h.h;

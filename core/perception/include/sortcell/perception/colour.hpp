@@ -61,7 +61,15 @@ struct ColourHistogramOptions {
   int grey_bins = 3;
   float grey_saturation = 0.18f;  // s below: achromatic
   float black_value = 0.12f;      // v below: achromatic whatever s is
+  // A colour channel's noise (0..1). A chromatic vote is spread over the hues that noise
+  // gives its colour, wide where the chroma is low (a dark plum), so sensors with more
+  // or less colour noise than the models were built with give alike histograms. 0: one
+  // bin a vote.
+  float colour_noise = 0.f;
 };
+// Adds one colour's vote of `weight` to a histogram of `options`' layout.
+void add_colour_vote(std::vector<float>& histogram, const Hsv& colour, float weight,
+                     const ColourHistogramOptions& options = {});
 std::vector<float> colour_histogram(const Cloud& cloud, const Indices& indices,
                                     const ColourHistogramOptions& options = {});
 // The histogram's length, and the bin of one colour (to build a histogram of colours
