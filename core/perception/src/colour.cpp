@@ -150,8 +150,10 @@ void add_colour_vote(std::vector<float>& hist, const Hsv& c, float weight,
   }
   float* row = hist.data() + (bin - bin % static_cast<std::size_t>(o.hue_bins));
   const float lo = c.h - half, hi = c.h + half, share = weight / (hi - lo);
-  int k = static_cast<int>(std::floor(lo / width));
-  for (float edge = static_cast<float>(k) * width; edge < hi; edge += width, ++k) {
+  const int first = static_cast<int>(std::floor(lo / width));
+  const int last = static_cast<int>(std::ceil(hi / width));
+  for (int k = first; k < last; ++k) {
+    const float edge = static_cast<float>(k) * width;
     const float overlap = std::min(hi, edge + width) - std::max(lo, edge);
     const int wrapped = k < 0 ? k + o.hue_bins : k >= o.hue_bins ? k - o.hue_bins : k;
     row[wrapped] += share * overlap;
