@@ -151,6 +151,25 @@ TEST_CASE("one turn with two commands makes two rules") {
   CHECK(report.rules_json.size() == 2);
 }
 
+TEST_CASE("a command that excludes objects is answered with why, and makes no rule") {
+  TempDir state{"sortcell-session"};
+  const auto script = state.path / "turns.txt";
+  std::ofstream(script) << "Put the apples that are not red in the left basket.\n"
+                           "Place all red apples in the left basket.\n"
+                           "Put all green apples in the right basket.\n";
+  const auto report = run_session({.config = kSource / "configs/fruit_cell.yaml",
+                                   .state_dir = state.path / "state",
+                                   .script = script,
+                                   .world = kSource / "configs/worlds/paper.yaml"});
+  INFO(report.to_json());
+  const auto lines = robot_lines(report);
+  REQUIRE(lines.size() >= 2);
+  CHECK(starts_with(lines[1], "I can only sort the objects you name"));
+  CHECK(placement(report).at("apple/red").at("left") == 3);
+  CHECK(placement(report).at("apple/green").at("right") == 2);
+  CHECK(report.rules_json.size() == 2);
+}
+
 TEST_CASE(
     "an object not on the table gets guidance naming what is there, and the session goes on") {
   TempDir state{"sortcell-session"};

@@ -81,6 +81,9 @@ const std::map<std::string, std::map<std::string, std::string>> kWords = {
       {"stopping", "Okay, I stop."},
       {"not_understood",
        "Sorry, I did not understand that. Please tell me what to sort and where to put it."},
+      {"cannot_exclude",
+       "I can only sort the objects you name, not leave some out. Please tell me which "
+       "objects to sort and where to put them."},
       {"left_over", "I stop here. {scene}"},
       {"nothing_left", "There is nothing left on the table."},
       {"fault", "The arm stopped: {reason}"},
@@ -94,6 +97,8 @@ const std::map<std::string, std::map<std::string, std::string>> kWords = {
       {"completed", "分拣完成。"},
       {"stopping", "好的，我停下来。"},
       {"not_understood", "抱歉，我没有听懂。请告诉我要分拣什么，放到哪里。"},
+      {"cannot_exclude",
+       "我只能分拣你说出的东西，不能把某些东西排除在外。请告诉我要分拣哪些东西，放到哪里。"},
       {"left_over", "我先停在这里。{scene}"},
       {"nothing_left", "桌上已经没有东西了。"},
       {"fault", "机械臂停止了：{reason}"},
@@ -328,11 +333,11 @@ struct Session::Impl {
   }
 
   // A user turn as a command, in the cell's viewpoint (whose left is left).
-  std::vector<Command> understand_all(const std::string& text) {
+  understanding::Analysis analyse(const std::string& text) {
     const auto viewpoint = understanding::viewpoint_from_string(cell.geometry().viewpoint);
-    return understanding->understand_all(text, options.language, viewpoint);
+    return understanding->analyse(text, options.language, viewpoint);
   }
-  Command understand(const std::string& text) { return understand_all(text).front(); }
+  Command understand(const std::string& text) { return analyse(text).command; }
 
   Result<Utterance> next_turn() {
     if (heard_while_moving.empty()) return speech->listen();
@@ -394,18 +399,20 @@ struct Session::Impl {
       }
       report.transcript.push_back({"user", heard->text});
       // "apples on the left and pears on the right": each command in turn.
+      const auto analysis = analyse(heard->text);
       bool going = true;
-      for (const Command& command : understand_all(heard->text)) {
+      for (const Command& command : understanding::commands(analysis)) {
         if (options.language == "auto") language = command.language;
-        if (!(going = respond(command, *map))) break;
+        if (!(going = respond(command, *map, !analysis.negation.empty()))) break;
       }
       if (!going) break;
     }
     return finish();
   }
 
-  // Answers one command; false ends the session.
-  bool respond(const Command& command, const SemanticMap& map) {
+  // Answers one command; false ends the session. `excluding`: the text said which objects
+  // not to sort, which no rule can hold.
+  bool respond(const Command& command, const SemanticMap& map, bool excluding) {
     switch (command.intent) {
       case Intent::Stop:
         say(words("stopping"));
@@ -434,7 +441,7 @@ struct Session::Impl {
           say(words("forgot"));
         return true;
       case Intent::Unknown:
-        say(words("not_understood"));
+        say(words(excluding ? "cannot_exclude" : "not_understood"));
         return true;
       case Intent::Sort:
         break;

@@ -187,6 +187,7 @@ struct ClauseAnalysis {
   std::vector<ObjectSpec> also;  // further objects for the same destination
   SyntaxTree tree;
   std::vector<std::string> notes;
+  std::string negation;
 };
 
 // "put the apples on the left and the pears on the right" holds two commands. A
@@ -556,6 +557,7 @@ ClauseAnalysis analyse_clause(const std::vector<Token>& kept, const std::string&
     if (negation != kept.end()) {
       // Sorting what the user excluded would do the opposite of what was asked.
       cmd.intent = Intent::Unknown;
+      out.negation = negation->surface;
       out.notes.push_back("'" + negation->surface +
                           "': a rule names the objects to sort and cannot exclude any");
     }
@@ -648,6 +650,7 @@ Analysis Understanding::analyse(std::string_view text, std::string lang,
             : clause_text(a.tokens, origin[begin],
                           end < origin.size() ? origin[end] : a.tokens.size(), language);
     a.notes.insert(a.notes.end(), clause.notes.begin(), clause.notes.end());
+    if (a.negation.empty()) a.negation = clause.negation;
     if (c == 0) a.tree = std::move(clause.tree);
     add(clause.command);
     if (clause.command.intent != Intent::Sort) continue;
@@ -668,12 +671,15 @@ Command Understanding::understand(std::string_view text, std::string lang,
   return analyse(text, std::move(lang), viewpoint).command;
 }
 
+std::vector<Command> commands(const Analysis& analysis) {
+  std::vector<Command> out{analysis.command};
+  out.insert(out.end(), analysis.then.begin(), analysis.then.end());
+  return out;
+}
+
 std::vector<Command> Understanding::understand_all(std::string_view text, std::string lang,
                                                    Viewpoint viewpoint) const {
-  Analysis a = analyse(text, std::move(lang), viewpoint);
-  std::vector<Command> out{std::move(a.command)};
-  for (Command& c : a.then) out.push_back(std::move(c));
-  return out;
+  return commands(analyse(text, std::move(lang), viewpoint));
 }
 
 SyntaxTree Understanding::tree(std::string_view text, std::string lang) const {

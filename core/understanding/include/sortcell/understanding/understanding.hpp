@@ -63,7 +63,10 @@ struct Analysis {
   std::vector<std::string> unknown;              // words not in the lexicon
   std::map<std::string, std::string> corrected;  // misspelling -> lexicon word
   std::vector<std::string> notes;                // why parts were ignored, for users
+  std::string negation;  // the word that kept a sort command from being a rule ("not")
 };
+// Every command of an analysis, in order: `command`, then `then`.
+std::vector<Command> commands(const Analysis& analysis);
 
 class Understanding {
  public:
