@@ -41,6 +41,16 @@ SessionReport run_scene(const std::filesystem::path& state, const std::string& w
                      language);
 }
 
+// User turns written to DIR/turns.txt, on the default cell and the paper's world.
+SessionReport run_turns(const std::filesystem::path& dir, const std::string& turns) {
+  const auto script = dir / "turns.txt";
+  std::ofstream(script) << turns;
+  return run_session({.config = kSource / "configs/fruit_cell.yaml",
+                      .state_dir = dir / "state",
+                      .script = script,
+                      .world = kSource / "configs/worlds/paper.yaml"});
+}
+
 std::vector<std::string> robot_lines(const SessionReport& r) {
   std::vector<std::string> out;
   for (const auto& t : r.transcript)
@@ -133,13 +143,9 @@ TEST_CASE("the three demonstration scenes, one rule base") {
 
 TEST_CASE("one turn with two commands makes two rules") {
   TempDir state{"sortcell-session"};
-  const auto script = state.path / "turns.txt";
-  std::ofstream(script) << "Put the apples that are red in the left basket and the green ones in "
-                           "the right basket.\n";
-  const auto report = run_session({.config = kSource / "configs/fruit_cell.yaml",
-                                   .state_dir = state.path / "state",
-                                   .script = script,
-                                   .world = kSource / "configs/worlds/paper.yaml"});
+  const auto report = run_turns(state.path,
+                                "Put the apples that are red in the left basket and the green ones "
+                                "in the right basket.\n");
   INFO(report.to_json());
   const auto lines = robot_lines(report);
   REQUIRE(lines.size() == 4);
@@ -153,14 +159,10 @@ TEST_CASE("one turn with two commands makes two rules") {
 
 TEST_CASE("a command that excludes objects is answered with why, and makes no rule") {
   TempDir state{"sortcell-session"};
-  const auto script = state.path / "turns.txt";
-  std::ofstream(script) << "Put the apples that are not red in the left basket.\n"
-                           "Place all red apples in the left basket.\n"
-                           "Put all green apples in the right basket.\n";
-  const auto report = run_session({.config = kSource / "configs/fruit_cell.yaml",
-                                   .state_dir = state.path / "state",
-                                   .script = script,
-                                   .world = kSource / "configs/worlds/paper.yaml"});
+  const auto report = run_turns(state.path,
+                                "Put the apples that are not red in the left basket.\n"
+                                "Place all red apples in the left basket.\n"
+                                "Put all green apples in the right basket.\n");
   INFO(report.to_json());
   const auto lines = robot_lines(report);
   REQUIRE(lines.size() >= 2);
