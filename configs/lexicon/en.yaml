@@ -179,6 +179,10 @@ relatives: [that are, which are, that is, which is, who are, that were, which we
 negations: [not, never, except, except for, but not, other than, apart from, aside from,
             excluding]
 
+# Self-corrections: a phrase after one of these replaces the earlier phrase of its kind
+# ("put the apples on the left, sorry, on the right").
+corrections: [i mean, i meant, sorry, or rather, correction, make that]
+
 # Removed by the syntax pre-processing: politeness, manner, time, fillers.
 drop: [please, kindly, carefully, gently, softly, quickly, slowly, fast, now, right now,
        immediately, just, simply, could you, can you, would you, will you, could you please,

@@ -122,6 +122,9 @@ pronouns:
 # A rule cannot exclude objects: a command holding one of these is not a rule.
 negations: [不, 不要, 别, 不是, 不用, 除了, 以外, 之外]
 
+# Self-corrections: what follows replaces the earlier phrase of its kind.
+corrections: [不对, 我是说, 说错了, 应该是]
+
 drop: [请, 请你, 麻烦, 麻烦你, 帮我, 帮忙, 帮, 给我, 你, 我, 小心, 小心地, 轻轻地, 轻轻, 慢慢地,
        慢慢, 快点, 赶快, 马上, 立刻, 现在, 一下, 一下子, 吧, 啊, 呀, 呢, 了, 的, 地, 得, 好, 好的,
        一些, 给, 要, 想, 需要, 可以, 能, 能不能, 可不可以, 机器人, 谢谢, 是, 面, 边上, 一块儿, 一起, 去吧,

@@ -65,6 +65,8 @@ const char* to_string(WordClass c) {
       return "relative";
     case WordClass::Negation:
       return "negation";
+    case WordClass::Correction:
+      return "correction";
     case WordClass::Drop:
       return "drop";
   }
@@ -311,6 +313,8 @@ Result<Lexicon> load_lexicon(const std::filesystem::path& path) {
       loader.words(node, C::Relative, {});
     } else if (key == "negations") {
       loader.words(node, C::Negation, {});
+    } else if (key == "corrections") {
+      loader.words(node, C::Correction, {});
     } else if (key == "drop") {
       loader.words(node, C::Drop, {});
     } else if (key == "verbs") {

@@ -232,6 +232,14 @@ std::vector<std::pair<std::size_t, std::size_t>> clauses(const std::vector<Token
   for (std::size_t k = 0; k < kept.size(); ++k) {
     const Token& t = kept[k];
     if (!(t.boundary || is(t, {WordClass::Conjunction}))) continue;
+    // "the apples on the left, sorry, the pears": one clause, corrected.
+    const Token* after = next_known_token(kept, k);
+    const Token* before = nullptr;
+    for (std::size_t j = k; j-- > begin && !before;)
+      if (kept[j].known && !kept[j].boundary) before = &kept[j];
+    if ((after && is(*after, {WordClass::Correction})) ||
+        (before && is(*before, {WordClass::Correction})))
+      continue;
     if (holds(begin, k, names) && own_place(begin, k) && holds(k + 1, kept.size(), describes) &&
         holds(k + 1, kept.size(), place)) {
       out.emplace_back(begin, k);
@@ -301,6 +309,7 @@ ClauseAnalysis analyse_clause(const std::vector<Token>& kept, const std::string&
   std::vector<const Token*> other_verbs;
   const Token* last_verb = nullptr;  // the action a chain of verbs ends in
   int described = -1;                // after "that are": the phrase the next one describes
+  std::size_t corrected_from = 0;    // after "sorry": the first phrase that corrects
   auto close = [&] {
     if (!cur.empty()) {
       if (described >= 0 && cur.attributes_only()) {
@@ -362,6 +371,11 @@ ClauseAnalysis analyse_clause(const std::vector<Token>& kept, const std::string&
       case WordClass::Relative:
         close();
         described = phrases.empty() ? -1 : static_cast<int>(phrases.size()) - 1;
+        break;
+      case WordClass::Correction:
+        close();
+        described = -1;
+        corrected_from = phrases.size();
         break;
       case WordClass::DestMarker:
       case WordClass::SourceMarker:
@@ -455,6 +469,15 @@ ClauseAnalysis analyse_clause(const std::vector<Token>& kept, const std::string&
     if (!elsewhere) continue;
     p.role = "locality";
     out.notes.push_back("the location of the object to sort is not used");
+  }
+  // "on the left, sorry, on the right": a corrected object or destination is dropped.
+  for (const char* role : {"object", "destination"}) {
+    const bool corrected =
+        std::any_of(phrases.begin() + static_cast<std::ptrdiff_t>(corrected_from), phrases.end(),
+                    [&](const Phrase& p) { return p.role == role; });
+    if (!corrected) continue;
+    for (std::size_t k = 0; k < corrected_from; ++k)
+      if (phrases[k].role == role) phrases[k].role = "corrected";
   }
   auto find_role = [&](const char* role) -> Phrase* {
     for (Phrase& p : phrases)

@@ -269,6 +269,34 @@ TEST_CASE("several commands in one text") {
   CHECK(j["then"][0]["object"]["name"] == "pear");
 }
 
+TEST_CASE("a self-correction replaces what it corrects") {
+  for (const char* text :
+       {"put the apples on the left, sorry, on the right",
+        "put the apples on the left. I mean on the right", "把苹果放到左边，不对，放到右边"}) {
+    INFO(text);
+    const auto all = nlu().understand_all(text);
+    REQUIRE(all.size() == 1);
+    CHECK(all[0].object.name == std::string("apple"));
+    CHECK(all[0].destination.location == std::string("right"));
+  }
+  auto all =
+      nlu().understand_all("put the red apples, I mean the green apples, in the left basket");
+  REQUIRE(all.size() == 1);
+  CHECK(all[0].object.colour == std::string("green"));
+  all = nlu().understand_all("put the apples on the left, sorry, the pears on the left");
+  REQUIRE(all.size() == 1);
+  CHECK(all[0].object.name == std::string("pear"));
+  // The correction stays in its clause.
+  all =
+      nlu().understand_all("put the apples left and the pears right, sorry, the pears in the back");
+  REQUIRE(all.size() == 2);
+  CHECK(all[0].destination.location == std::string("left"));
+  CHECK(all[1].destination.location == std::string("back"));
+  // Nothing before it: nothing corrected. "wait" still stops.
+  CHECK(parse("sorry, put the apples on the left").destination.location == std::string("left"));
+  CHECK(parse("put the apples left, no wait, right").intent == Intent::Stop);
+}
+
 TEST_CASE("a command that excludes objects is not a rule") {
   for (const char* text : {"put the apples that are not red in the left basket",
                            "don't put the bananas in the left basket",

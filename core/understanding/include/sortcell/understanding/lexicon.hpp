@@ -43,6 +43,7 @@ enum class WordClass {
   Pronoun,       // it, them
   Relative,      // that are, which is: what follows describes the phrase before
   Negation,      // not, except, 不要: a rule cannot exclude objects
+  Correction,    // i mean, sorry, 不对: what follows replaces what came before
   Drop,          // please, carefully, 请, 帮我: removed before the syntax analysis
 };
 const char* to_string(WordClass word_class);
