@@ -105,11 +105,11 @@ struct Phrase {
     return head &&
            (head->plural || (head->word_class == WordClass::Pronoun && head->value == "plural"));
   }
-  // Only colours and sizes: "red" in "the apples that are red".
-  bool attributes_only() const {
-    return !head && !unknown_head && !marker && !modifiers.empty() &&
-           std::all_of(modifiers.begin(), modifiers.end(), [](const Token* t) {
-             return t->word_class == WordClass::Colour || t->word_class == WordClass::Size;
+  // No noun, and modifiers of these classes only.
+  bool only(std::initializer_list<WordClass> classes) const {
+    return !head && !unknown_head && !modifiers.empty() &&
+           std::all_of(modifiers.begin(), modifiers.end(), [&](const Token* t) {
+             return std::find(classes.begin(), classes.end(), t->word_class) != classes.end();
            });
   }
 };
@@ -312,7 +312,7 @@ ClauseAnalysis analyse_clause(const std::vector<Token>& kept, const std::string&
   std::size_t corrected_from = 0;    // after "sorry": the first phrase that corrects
   auto close = [&] {
     if (!cur.empty()) {
-      if (described >= 0 && cur.attributes_only()) {
+      if (described >= 0 && !cur.marker && cur.only({WordClass::Colour, WordClass::Size})) {
         // "the apples that are red": the colour belongs to the apples.
         auto& into = phrases[static_cast<std::size_t>(described)].modifiers;
         into.insert(into.end(), cur.modifiers.begin(), cur.modifiers.end());
@@ -356,11 +356,8 @@ ClauseAnalysis analyse_clause(const std::vector<Token>& kept, const std::string&
         continue;
     }
     // "two of the apples": a partitive "of" after a count belongs to its phrase.
-    if (t.word_class == WordClass::SourceMarker && t.surface == "of" && !cur.head &&
-        !cur.unknown_head && !cur.modifiers.empty() &&
-        std::all_of(cur.modifiers.begin(), cur.modifiers.end(), [](const Token* m) {
-          return m->word_class == WordClass::Quantity || m->word_class == WordClass::Number;
-        }))
+    if (t.word_class == WordClass::SourceMarker && t.surface == "of" &&
+        cur.only({WordClass::Quantity, WordClass::Number}))
       continue;
     if (t.boundary || t.word_class == WordClass::Conjunction) {
       close();
@@ -651,7 +648,7 @@ Analysis Understanding::analyse(std::string_view text, std::string lang,
   }
 
   const auto spans = clauses(kept);
-  std::vector<Command> commands;
+  std::vector<Command> found;
   std::optional<std::string> named;  // the last object named: "the green ones" are of it
   auto add = [&](Command cmd) {
     if (cmd.intent == Intent::Sort) {
@@ -659,7 +656,7 @@ Analysis Understanding::analyse(std::string_view text, std::string lang,
       named = cmd.object.name;
       cmd.complete = cmd.object.name && cmd.destination.location;
     }
-    commands.push_back(std::move(cmd));
+    found.push_back(std::move(cmd));
   };
   for (std::size_t c = 0; c < spans.size(); ++c) {
     const auto [begin, end] = spans[c];
@@ -683,9 +680,8 @@ Analysis Understanding::analyse(std::string_view text, std::string lang,
       add(std::move(more));
     }
   }
-  a.command = std::move(commands.front());
-  a.then.assign(std::make_move_iterator(commands.begin() + 1),
-                std::make_move_iterator(commands.end()));
+  a.command = std::move(found.front());
+  a.then.assign(std::make_move_iterator(found.begin() + 1), std::make_move_iterator(found.end()));
   return a;
 }
 
