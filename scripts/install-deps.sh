@@ -15,11 +15,11 @@ PACKAGES=(
   libespeak-ng-dev espeak-ng can-utils
   libpulse-dev flite
   libopencv-dev
-  python3-numpy
+  python3-numpy python3-pil
 )
 for group in "$@"; do
   case "$group" in
-    bench) PACKAGES+=(python3-matplotlib python3-yaml python3-open3d) ;;
+    bench) PACKAGES+=(python3-matplotlib python3-yaml python3-open3d python3-scipy) ;;
     fuzz) PACKAGES+=(clang-14 libfuzzer-14-dev) ;;
     *) echo "install-deps.sh: unknown group '$group' (expected bench or fuzz)" >&2; exit 1 ;;
   esac

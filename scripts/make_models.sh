@@ -52,6 +52,7 @@ done <<'LIST'
 017_orange
 018_plum
 carambola --size-classes
+granny_apple --size-classes
 LIST
 wait
 failed=0

@@ -1,5 +1,6 @@
 #include "sortcell/render/catalogue.hpp"
 
+#include <cmath>
 #include <cstdlib>
 
 #include "sortcell/render/procedural.hpp"
@@ -50,6 +51,60 @@ constexpr DistractorEntry kDistractors[] = {{"box", "blue", "box"},
                                             {"can", "red", "cylinder"},
                                             {"disc", "yellow", "cylinder"},
                                             {"mug", "white", "mug"}};
+
+// A red apple's colour (0..1) as a Granny Smith's: its hue turned from red to 87 deg (its
+// streaks keep their spread), paler and brighter, as real green apples are (the channel
+// swap of 013_apple_green gives an emerald 123 deg).
+Eigen::Vector3f granny(const Eigen::Vector3f& c) {
+  const float hi = c.maxCoeff(), lo = c.minCoeff();
+  if (hi <= 0.f) return c;
+  float hue = 0.f;  // degrees, -180..180 about red
+  if (hi > lo) {
+    if (hi == c.x())
+      hue = 60.f * (c.y() - c.z()) / (hi - lo);
+    else if (hi == c.y())
+      hue = 60.f * (2.f + (c.z() - c.x()) / (hi - lo));
+    else
+      hue = 60.f * (4.f + (c.x() - c.y()) / (hi - lo));
+    if (hue > 180.f) hue -= 360.f;
+  }
+  const float h = std::fmod(hue + 87.f + 360.f, 360.f) / 60.f;
+  const float v = std::min(1.f, hi * 1.5f), sat = 0.7f * (hi - lo) / hi;
+  const float f = h - std::floor(h), p = v * (1 - sat), q = v * (1 - sat * f),
+              t = v * (1 - sat * (1 - f));
+  switch (static_cast<int>(h) % 6) {
+    case 0:
+      return {v, t, p};
+    case 1:
+      return {q, v, p};
+    case 2:
+      return {p, v, t};
+    case 3:
+      return {p, q, v};
+    case 4:
+      return {t, p, v};
+    default:
+      return {v, p, q};
+  }
+}
+
+// The mesh with every texel's and vertex's colour (0..1) mapped by `f`.
+template <typename F>
+Mesh recoloured(const Mesh& mesh, F f) {
+  Mesh out = mesh;
+  if (mesh.texture) {
+    auto image = std::make_shared<Image>(*mesh.texture);
+    for (std::size_t i = 0; i + 2 < image->rgb.size(); i += 3) {
+      const Eigen::Vector3f c =
+          f(Eigen::Vector3f(image->rgb[i], image->rgb[i + 1], image->rgb[i + 2]) / 255.f);
+      for (int k = 0; k < 3; ++k)
+        image->rgb[i + k] = static_cast<std::uint8_t>(std::lround(255.f * c[k]));
+    }
+    out.texture = image;
+  }
+  for (auto& c : out.colours) c = f(c);
+  return out;
+}
 
 // Vertex colours with a little deterministic variation (an untextured scan).
 void paint(Mesh& mesh, const Eigen::Vector3f& colour) {
@@ -103,20 +158,20 @@ Result<std::shared_ptr<const ModelCatalogue>> ModelCatalogue::open(const fs::pat
     }
     if (std::string(e.id) == "013_apple") {
       // The green apple: the red apple with red and green swapped (texture and vertices).
-      Mesh green = *mesh;
-      auto image = std::make_shared<Image>(*mesh->texture);
-      for (std::size_t i = 0; i + 2 < image->rgb.size(); i += 3) {
-        std::swap(image->rgb[i], image->rgb[i + 1]);
-      }
-      green.texture = image;
-      for (auto& c : green.colours) std::swap(c.x(), c.y());
-      cat->base_["013_apple_green"] = std::make_shared<Mesh>(std::move(green));
+      cat->base_["013_apple_green"] =
+          std::make_shared<Mesh>(recoloured(*mesh, [](Eigen::Vector3f c) {
+            std::swap(c.x(), c.y());
+            return c;
+          }));
+      cat->base_["granny_apple"] = std::make_shared<Mesh>(recoloured(*mesh, granny));
     }
     cat->models_.push_back({e.id, "fruit", e.name, e.colour, e.shape});
     cat->base_[e.id] = std::make_shared<Mesh>(std::move(*mesh));
   }
   cat->models_.insert(cat->models_.begin() + 1,
                       {"013_apple_green", "fruit", "apple", "green", "sphere"});
+  // Modelled, not drawn into datasets (their draws stay as they were).
+  cat->models_.push_back({"granny_apple", "fruit", "apple", "green", "sphere", false});
   cat->models_.push_back({"carambola", "fruit", "carambola", "yellow", "star"});
   cat->base_["carambola"] =
       std::make_shared<Mesh>(make_carambola(0.11f, 0.032f, {0.80f, 0.78f, 0.20f}));
@@ -166,7 +221,7 @@ Result<std::string> ModelCatalogue::resolve(const std::string& name, const std::
 std::vector<std::string> ModelCatalogue::fruit() const {
   std::vector<std::string> out;
   for (const auto& m : models_) {
-    if (m.category == "fruit") out.push_back(m.model);
+    if (m.category == "fruit" && m.drawn) out.push_back(m.model);
   }
   return out;
 }

@@ -125,6 +125,9 @@ class GlobalRecogniser final : public Recogniser {
         param_double("plane_max_offset", 0.05, 0.0, 1.0,
                      "fitted plane farther than this from the cell's table height is ignored (m)"),
         param_double("min_height", 0.006, 0.0, 0.05, "points lower above the table are table (m)"),
+        param_double("min_height_noise", 0.0021, 0.0, 0.1,
+                     "the most table noise min_height holds for (RMS of the table's points "
+                     "about its plane, m): a noisier frame raises it in proportion; 0 = fixed"),
         param_double("cluster_tolerance", 0.008, 0.001, 0.1, "largest gap inside a cluster (m)"),
         param_double("cluster_range_tolerance", 0.005, 0.0, 0.1,
                      "farther from the camera the gap allowed grows to this times the squared "
@@ -314,6 +317,7 @@ class GlobalRecogniser final : public Recogniser {
     crop_ = p.get_bool("crop_to_table");
     max_height_ = p.get_double("max_object_height");
     min_height_ = p.get_double("min_height");
+    min_height_noise_ = p.get_double("min_height_noise");
     cluster_.tolerance = p.get_double("cluster_tolerance");
     cluster_.range_tolerance = p.get_double("cluster_range_tolerance");
     cluster_.pixel_radius = static_cast<int>(p.get_int("cluster_pixel_radius"));
@@ -425,17 +429,25 @@ class GlobalRecogniser final : public Recogniser {
     stage("preprocess");
 
     const pp::Plane plane = table_plane(robot_frame_.positions, camera);
-    const pp::Indices above = pp::above_plane(robot_frame_, plane, min_height_, max_height_);
     // Sensor noise adds to a fit's residual in quadrature: the views' residual bound grows
-    // by what this frame's noise exceeds the noise it was set at.
+    // by what this frame's noise exceeds the noise it was set at. The height below which
+    // a point is table grows in proportion to the noise past the most it was set for
+    // (frames of one camera vary: the default one's show 1.7-1.8 mm), so that a noisier
+    // camera's table does not rise into clusters.
     rms_bound_ = icp_max_rms_;
-    if (icp_max_rms_ > 0 && icp_max_rms_noise_ > 0) {
+    floor_height_ = min_height_;
+    if (icp_max_rms_noise_ > 0 || min_height_noise_ > 0) {
       const double noise = table_noise(robot_frame_.positions, plane);
-      rms_bound_ =
-          std::sqrt(icp_max_rms_ * icp_max_rms_ +
-                    std::max(0.0, noise * noise - icp_max_rms_noise_ * icp_max_rms_noise_));
-      log().debug("table noise {:.4f} m: residual bound {:.4f} m", noise, rms_bound_);
+      if (icp_max_rms_ > 0 && icp_max_rms_noise_ > 0)
+        rms_bound_ =
+            std::sqrt(icp_max_rms_ * icp_max_rms_ +
+                      std::max(0.0, noise * noise - icp_max_rms_noise_ * icp_max_rms_noise_));
+      if (min_height_noise_ > 0)
+        floor_height_ = min_height_ * std::max(1.0, noise / min_height_noise_);
+      log().debug("table noise {:.4f} m: residual bound {:.4f} m, table up to {:.4f} m", noise,
+                  rms_bound_, floor_height_);
     }
+    const pp::Indices above = pp::above_plane(robot_frame_, plane, floor_height_, max_height_);
     stage("plane");
 
     const pp::Clusters clusters = pp::cluster(*cloud, above, cluster_);
@@ -1712,7 +1724,7 @@ class GlobalRecogniser final : public Recogniser {
       const double range2 = seen.getVector3fMap().squaredNorm();  // camera frame
       const double step = std::max(kSeedStep, cluster_.range_tolerance * range2);
       return std::abs(image[static_cast<std::size_t>(j)].z - seen.z) <= step &&
-             table.height(pj.getVector3fMap().cast<double>()) >= min_height_ &&
+             table.height(pj.getVector3fMap().cast<double>()) >= floor_height_ &&
              pp::chromaticity_distance(pi, pj) <= kSeedChromaStep;
     });
   }
@@ -1856,8 +1868,10 @@ class GlobalRecogniser final : public Recogniser {
   ViewLibrary views_;
   bool crop_ = true;
   double plane_max_offset_ = 0.05, max_height_ = 0.3, min_height_ = 0.006;
+  double min_height_noise_ = 0.0021;
   double icp_min_inliers_ = 0.6, icp_max_rms_ = 0.0027, icp_max_rms_noise_ = 0.0017;
-  double rms_bound_ = 0.0027;  // icp_max_rms_ grown by this frame's noise (set per frame)
+  double rms_bound_ = 0.0027;    // icp_max_rms_ grown by this frame's noise (set per frame)
+  double floor_height_ = 0.006;  // min_height_ grown by this frame's noise (set per frame)
   double free_space_tolerance_ = 0.01, free_space_margin_ = 0.005;
   double max_free_space_violation_ = 0.15;
   double max_overhang_ = 0.08;

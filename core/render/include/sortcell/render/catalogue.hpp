@@ -3,7 +3,8 @@
 //
 // Model ids: the YCB ids (011_banana, 012_strawberry, 013_apple, 014_lemon, 015_peach,
 // 016_pear, 017_orange, 018_plum), 013_apple_green (the YCB apple with its red and green
-// channels swapped), carambola (procedural), and the distractors distractor_box,
+// channels swapped), granny_apple (the YCB apple turned a Granny Smith's pale green,
+// not drawn into random scenes), carambola (procedural), and the distractors distractor_box,
 // distractor_can, distractor_disc, distractor_mug (painted in the object's colour word).
 #pragma once
 
@@ -27,6 +28,7 @@ struct ModelInfo {
   std::string name;      // canonical lemma (apple) or, for a distractor, its kind (can)
   std::string colour;    // the default colour word
   std::string shape;     // sphere, cylinder, box, star, elongated, ...
+  bool drawn = true;     // drawn into random scenes (fruit()); else only asked for by id
 };
 
 // Scale factors of the size classes the scene spec may ask for.
