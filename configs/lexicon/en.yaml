@@ -136,7 +136,7 @@ verbs:
           throw, toss, deliver, load, deposit, stash, relocate, shift, push, slide, go,
           pick, pick up, grab, grasp, fetch, get, collect, gather, separate, classify,
           organise, organize, arrange, clean up, clear away, stow, fill, send, return, stack,
-          stick, dump, chuck, plop, tuck, hand]
+          stick, dump, chuck, plop, tuck, hand, get rid of]
   # Actions the cell does not perform: a command made only of these is unknown.
   other: [open, close, shut, rotate, turn, spin, lift, raise, press, switch, toggle, wipe,
           pour, cut, eat, wash, unstack, pull, flip, shake, hold, point, touch,

@@ -180,6 +180,23 @@ TEST_CASE("destinations: by location only, by container, sizes") {
   CHECK(c.destination.location == std::string("front"));
 }
 
+TEST_CASE("a pronoun after the verb refers to the object picked before it") {
+  for (const char* text :
+       {"pick up the pear, then place it in the right basket",
+        "take the lemons and put them in the back", "get rid of the lemons, put them in the back",
+        "grab the lemons. put them in the back"}) {
+    CAPTURE(text);
+    const auto c = parse(text);
+    CHECK(c.object.name.has_value());
+    CHECK(c.destination.location.has_value());
+    CHECK(c.complete);
+  }
+  // "get rid of" is a verb: the lemons are the object, not a source ("out of the box").
+  const auto c = parse("get rid of the lemons");
+  CHECK(c.object.name == std::string("lemon"));
+  CHECK_FALSE(c.complete);
+}
+
 TEST_CASE("a relative clause describes the phrase before it") {
   for (const char* text : {"put the apples that are red in the left basket",
                            "apples which are red go to the basket on the left"}) {
