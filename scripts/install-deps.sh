@@ -15,11 +15,11 @@ PACKAGES=(
   libespeak-ng-dev espeak-ng can-utils
   libpulse-dev flite
   libopencv-dev
-  python3-numpy python3-pil
+  python3-numpy python3-pil python3-scipy
 )
 for group in "$@"; do
   case "$group" in
-    bench) PACKAGES+=(python3-matplotlib python3-yaml python3-open3d python3-scipy) ;;
+    bench) PACKAGES+=(python3-matplotlib python3-yaml python3-open3d) ;;
     fuzz) PACKAGES+=(clang-14 libfuzzer-14-dev) ;;
     *) echo "install-deps.sh: unknown group '$group' (expected bench or fuzz)" >&2; exit 1 ;;
   esac

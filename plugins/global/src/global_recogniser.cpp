@@ -62,6 +62,8 @@ constexpr int kSeedFitsPerModel = 2;
 constexpr double kSeedMinCoverage = 0.35;
 constexpr double kSeedStep = 0.006;
 constexpr double kSeedChromaStep = 0.05;
+// A point within kFlatBand of a plane lies on it (flat_excess).
+constexpr double kFlatBand = 0.0025;
 // A fallback object the local-feature pipeline sees less of than it asks of a whole
 // region is partly seen (`fallback_min_visible`).
 const double kFullySeen = sortcell::localfeatures::Options{}.min_visible;
@@ -292,6 +294,10 @@ class GlobalRecogniser final : public Recogniser {
                      "within 6 mm in depth and of its colour) on more than this share is "
                      "refused: a fruit model fitted to a patch of a can, a mug or a larger "
                      "fruit; 1 = no check"),
+        param_double("seed_max_flat_excess", 0.23, 0.0, 1.0,
+                     "a seeded fit whose points lie on one plane (within 2.5 mm) by more than "
+                     "this share beyond the model's own surface turned to the camera is "
+                     "refused: a fruit model fitted to a can's lid or a box's face; 0 = off"),
         param_int("explain_rounds", 1, 0, 4,
                   "after the fallback named objects in a cluster, its points no object explains "
                   "are clustered and recognised again (views, then fallback) this many times; 0 = "
@@ -343,6 +349,7 @@ class GlobalRecogniser final : public Recogniser {
     axis_fit_ = p.get_bool("axis_fit");
     seed_spacing_ = p.get_double("seed_spacing");
     seed_max_continued_ = p.get_double("seed_max_continued");
+    seed_max_flat_excess_ = p.get_double("seed_max_flat_excess");
     colour_correction_ = p.get_bool("colour_correction");
     colour_prior_ = p.get_double("colour_correction_prior");
     explain_distance_ = p.get_double("explain_distance");
@@ -1050,6 +1057,14 @@ class GlobalRecogniser final : public Recogniser {
       if (continued > seed_max_continued_ || sized.violated > kAxisMaxViolation ||
           covered < kSeedMinCoverage || (best && best->explained >= explained.size()))
         continue;
+      const double flat = seed_max_flat_excess_ > 0
+                              ? flat_excess(cloud, explained, table, {st.model, sized.pose, s})
+                              : 0.0;
+      if (flat > seed_max_flat_excess_) {
+        log().debug("seeded {}: its points lie {:.3f} more on one plane than the model's", m.id,
+                    flat);
+        continue;
+      }
       SceneObject o;
       o.colour = pp::measure_colour(cloud, explained).word;
       name_as(o, st.model, sized.pose, s);
@@ -1060,6 +1075,7 @@ class GlobalRecogniser final : public Recogniser {
       o.extra["free_space_violation"] = std::to_string(sized.violated);
       o.extra["outline_continued"] = std::to_string(continued);
       o.extra["coverage"] = std::to_string(covered);
+      o.extra["flat_excess"] = std::to_string(flat);
       best = Found{explained.size(), std::move(o), {st.model, sized.pose, s}};
     }
     if (!best) return std::nullopt;
@@ -1714,6 +1730,29 @@ class GlobalRecogniser final : public Recogniser {
   // surface (a can's side, an apple's cap) ends where that surface does not; a fruit's
   // own outline is a step in depth or in colour. At 1.54 m a Kinect v1 steps 7.5 mm, so
   // with a fixed 6 mm a box's face seemed to end everywhere.
+  // How much larger a share of a fit's points lies on one plane (within kFlatBand) than of
+  // the model's own surface turned to the camera at that pose. A can's lid or a box's face
+  // is flat where a fruit of its size and colour is round: fitted to one, a fruit model
+  // explains its points as closely as a fruit's (1.5-2 mm RMS), but they lie on a plane.
+  double flat_excess(const Cloud& cloud, const pp::Indices& points, const TableFrame& table,
+                     const Placement& at) const {
+    pp::PlaneOptions any_plane;
+    any_plane.distance = kFlatBand;
+    any_plane.max_tilt_deg = 0;
+    any_plane.min_inlier_fraction = 0;
+    const auto seen = pp::fit_plane(cloud, points, any_plane);
+    const auto& model = views_.model(at.model);
+    const Eigen::Vector3d centre = at.pose * (at.scale * model.box_centre);
+    pp::Positions turned;  // the model's half facing the camera
+    for (const auto& q : *model.cloud) {
+      const Eigen::Vector3d w = at.pose * (at.scale * q.getVector3fMap().cast<double>());
+      if ((w - centre).dot(table.camera - centre) > 0) turned.push_back(w.cast<float>());
+    }
+    const auto own = pp::fit_plane(turned, any_plane);
+    if (!seen || !own) return 0.0;
+    return seen->inlier_fraction - own->inlier_fraction;
+  }
+
   double continued_share(const Frame& frame, const Cloud& cloud, const TableFrame& table,
                          const pp::Indices& indices) const {
     const Cloud& image = *frame.cloud;
@@ -1899,7 +1938,7 @@ class GlobalRecogniser final : public Recogniser {
   ModelSurface leaning_ = ModelSurface::whole;
   bool axis_fit_ = true;
   double seed_spacing_ = 0.02;
-  double seed_max_continued_ = 0.05;
+  double seed_max_continued_ = 0.05, seed_max_flat_excess_ = 0.23;
   bool colour_correction_ = true;
   double colour_prior_ = 1.5;
   std::vector<Axis> model_axes_;  // each model cloud's principal axis (fit_along_axis)

@@ -53,8 +53,8 @@
 // lemon must be placed within 5 mm.
 //
 // The distractors of H seed 6012: fitted from seeds, a fruit model takes a patch of a
-// can, whose surface goes on past the model's outline; refused for that, no fruit may be
-// named on any distractor.
+// can, whose surface goes on past the model's outline and whose points lie flat; refused
+// for either, no fruit may be named on any distractor.
 //
 // The same from a camera 1.54 m from the table (H seed 8000), where the sensor's depth
 // steps (7.5 mm) exceed the 6 mm within which a surface goes on: that step grows with
@@ -309,7 +309,9 @@ TEST_CASE("a cluster the fallback names nothing in is fitted from seeds: a lemon
 TEST_CASE("a seeded fit whose outline the surface goes on past is refused: fruit on a can") {
   const Frame frame = frame_of(h_6012(), "dataset H, seed 6012");
   CHECK(named_on_distractors(h_6012(), frame, "") == 0);
-  CHECK(named_on_distractors(h_6012(), frame, ", seed_max_continued: 1") > 0);  // teeth
+  // Teeth: the can's patches are flat too, so the seeds' flat test refuses them as well.
+  CHECK(named_on_distractors(h_6012(), frame, ", seed_max_continued: 1, seed_max_flat_excess: 0") >
+        0);
 }
 
 TEST_CASE("a seeded fit on a box's face is refused from a camera 1.54 m away too") {

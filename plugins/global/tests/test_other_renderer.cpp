@@ -10,13 +10,20 @@
 // (3 mm about the plane, 1.7 mm): with the table height fixed at `min_height` ten patches
 // of it were reported as unknown objects; grown with the noise, none may be.
 //
-// Needs /usr/bin/python3 with numpy and PIL (python3-numpy, python3-pil); skipped without.
+// In its "touching" scene of seed 14 a red can of an apple's size (7 x 7 x 6 cm) stands
+// among the fruit. Fitted from seeds, an apple model explains its points as closely as a
+// fruit's, but a third more of them lie on one plane (the lid) than of the apple's own
+// surface: it must not be named, and without that test it is.
+//
+// Needs /usr/bin/python3 with numpy, PIL and scipy (python3-numpy, python3-pil,
+// python3-scipy); skipped without.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "sortcell/conformance/environment.hpp"
@@ -31,45 +38,75 @@ namespace fs = std::filesystem;
 using namespace sortcell;
 using namespace sortcell::conformance;
 
-TEST_CASE("fruit apart in a scene of another renderer and depth camera are all named") {
-  TestEnvironment env;
+namespace {
+struct Rendered {
+  Frame frame;
+  SemanticMap truth;
+};
+
+// Scene `seed` of the other renderer's set `set` (written under `env`); nullopt when the
+// renderer cannot run here.
+std::optional<Rendered> rendered(const TestEnvironment& env, const std::string& set, int seed) {
   const fs::path out = env.root() / "other";
   const std::string command = std::string(SORTCELL_PYTHON3) + " '" + SORTCELL_OTHER_RENDERER +
-                              "' --set apart --seed 1 --out '" + out.string() + "'";
+                              "' --set " + set + " --seed " + std::to_string(seed) + " --out '" +
+                              out.string() + "'";
   const int status = std::system(command.c_str());
   if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) == 77 ||
       WEXITSTATUS(status) == 127) {
-    MESSAGE("python3 with numpy and PIL missing, skipped: " << command);
-    return;
+    MESSAGE("python3 with numpy, PIL and scipy missing, skipped: " << command);
+    return std::nullopt;
   }
   REQUIRE_MESSAGE(WEXITSTATUS(status) == 0, command);
-  const fs::path scene = out / "scene_1";
+  const fs::path scene = out / ("scene_" + std::to_string(seed));
   auto cloud = scene::load_cloud(scene / "scene.pcd");
   REQUIRE_MESSAGE(cloud.ok(), cloud.message());
   auto camera = scene::read_camera_yaml(scene / "camera.yaml");
   REQUIRE_MESSAGE(camera.ok(), camera.message());
   auto truth = scene::read_semantic_map(scene / "truth.xml");
   REQUIRE_MESSAGE(truth.ok(), truth.message());
-  REQUIRE(truth->objects.size() == 7);
+  Rendered r;
+  r.frame.cloud = *cloud;
+  r.frame.camera = *camera;
+  r.frame.origin = scene.string();
+  r.truth = std::move(*truth);
+  return r;
+}
 
-  Frame frame;
-  frame.cloud = *cloud;
-  frame.camera = *camera;
-  frame.origin = scene.string();
+// The scene recognised with `extra` parameters (", name: value ...") and scored as
+// `sortcell eval` scores: name (apples: and colour), centre within 2 cm.
+perception::SceneScore scored(TestEnvironment& env, const Rendered& scene,
+                              const std::string& extra = "") {
   auto lib = open_library(SORTCELL_TEST_PLUGIN);
   auto recogniser =
       configured<Recogniser>(*lib, env,
                              "{models: '" + (fs::path(SORTCELL_CONFIGS) / "models/fruit").string() +
-                                 "', descriptor: none, icp: all}");
-  auto result = recogniser->recognise(frame);
+                                 "', descriptor: none, icp: all" + extra + "}");
+  auto result = recogniser->recognise(scene.frame);
   REQUIRE(result.ok());
-
-  // Scored as `sortcell eval` scores: name (apples: and colour), centre within 2 cm.
   SemanticMap recognised;
   recognised.objects = result->objects;
-  const perception::SceneScore score = perception::score_scene(recognised, *truth);
+  perception::SceneScore score = perception::score_scene(recognised, scene.truth);
   for (const auto& note : score.notes) MESSAGE(note);
+  return score;
+}
+}  // namespace
+
+TEST_CASE("fruit apart in a scene of another renderer and depth camera are all named") {
+  TestEnvironment env;
+  const auto scene = rendered(env, "apart", 1);
+  if (!scene) return;
+  const auto score = scored(env, *scene);
+  CHECK(score.truth == 7);
   CHECK(score.accurate == 7);
   CHECK(score.false_positives == 0);
   CHECK(score.unknown == 0);
+}
+
+TEST_CASE("a can of an apple's size and colour is not named apple: its lid is flat") {
+  TestEnvironment env;
+  const auto scene = rendered(env, "touching", 14);
+  if (!scene) return;
+  CHECK(scored(env, *scene).distractors_named == 0);
+  CHECK(scored(env, *scene, ", seed_max_flat_excess: 0").distractors_named == 1);
 }
