@@ -1723,13 +1723,6 @@ class GlobalRecogniser final : public Recogniser {
     return border ? static_cast<double>(counted) / border : 0.0;
   }
 
-  // The share of the border of a fit's points where the surface goes on above the table:
-  // within kSeedStep in depth (more where the sensor's own depth steps are larger, as
-  // the clustering gap grows: `cluster_range_tolerance` times the squared range) and
-  // kSeedChromaStep in chromaticity. A fruit model fitted to a patch of a larger smooth
-  // surface (a can's side, an apple's cap) ends where that surface does not; a fruit's
-  // own outline is a step in depth or in colour. At 1.54 m a Kinect v1 steps 7.5 mm, so
-  // with a fixed 6 mm a box's face seemed to end everywhere.
   // How much larger a share of a fit's points lies on one plane (within kFlatBand) than of
   // the model's own surface turned to the camera at that pose. A can's lid or a box's face
   // is flat where a fruit of its size and colour is round: fitted to one, a fruit model
@@ -1753,6 +1746,13 @@ class GlobalRecogniser final : public Recogniser {
     return seen->inlier_fraction - own->inlier_fraction;
   }
 
+  // The share of the border of a fit's points where the surface goes on above the table:
+  // within kSeedStep in depth (more where the sensor's own depth steps are larger, as
+  // the clustering gap grows: `cluster_range_tolerance` times the squared range) and
+  // kSeedChromaStep in chromaticity. A fruit model fitted to a patch of a larger smooth
+  // surface (a can's side, an apple's cap) ends where that surface does not; a fruit's
+  // own outline is a step in depth or in colour. At 1.54 m a Kinect v1 steps 7.5 mm, so
+  // with a fixed 6 mm a box's face seemed to end everywhere.
   double continued_share(const Frame& frame, const Cloud& cloud, const TableFrame& table,
                          const pp::Indices& indices) const {
     const Cloud& image = *frame.cloud;
