@@ -31,7 +31,7 @@ target_compile_definitions(global_fruit_test PRIVATE
   SORTCELL_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
 sortcell_target_defaults(global_fruit_test)
 
-# A scene of bench/other_renderer.py (numpy and PIL under the system's python3).
+# Scenes of bench/other_renderer.py (numpy, PIL and scipy under the system's python3).
 find_program(SORTCELL_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(SORTCELL_PYTHON3 NAMES python3)
 sortcell_add_contract_test(global_other_renderer_test PLUGIN sortcell_plugin_global
