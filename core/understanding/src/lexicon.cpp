@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <set>
+#include <unordered_map>
 
 #include "text.hpp"
 
@@ -248,10 +249,37 @@ Result<Lexicon> load_lexicon(const std::filesystem::path& path) {
   loader.chinese = language == "zh";
 
   using C = WordClass;
+  // The sections that are a map of values to word lists, and those that are one list.
+  static const std::unordered_map<std::string, C> kValueMaps{
+      {"categories", C::Category}, {"containers", C::Container}, {"colours", C::Colour},
+      {"sizes", C::Size},          {"locations", C::Location},   {"quantities", C::Quantity},
+      {"numbers", C::Number},      {"ordinals", C::Ordinal}};
+  struct WordList {
+    C word_class;
+    std::string value;
+  };
+  static const std::unordered_map<std::string, WordList> kWordLists{
+      {"locality_nouns", {C::LocalityNoun, ""}},
+      {"surfaces", {C::Surface, ""}},
+      {"classifiers", {C::Classifier, ""}},
+      {"rule_nouns", {C::RuleNoun, "rule"}},
+      {"conjunctions", {C::Conjunction, ""}},
+      {"relatives", {C::Relative, ""}},
+      {"negations", {C::Negation, ""}},
+      {"corrections", {C::Correction, ""}},
+      {"drop", {C::Drop, ""}}};
   for (const auto& kv : root) {
     const std::string key = kv.first.Scalar();
     const YAML::Node& node = kv.second;
     if (key == "language") continue;
+    if (const auto map = kValueMaps.find(key); map != kValueMaps.end()) {
+      loader.value_map(node, map->second);
+      continue;
+    }
+    if (const auto list = kWordLists.find(key); list != kWordLists.end()) {
+      loader.words(node, list->second.word_class, list->second.value);
+      continue;
+    }
     if (key == "version") {
       if (!node.IsScalar() || node.Scalar() != "1")
         loader.problem(node, "unsupported lexicon version '" +
@@ -270,32 +298,6 @@ Result<Lexicon> load_lexicon(const std::filesystem::path& path) {
         for (const auto& lemma : category.second)
           loader.words(lemma.second, C::Object, lemma.first.Scalar(), category.first.Scalar());
       }
-    } else if (key == "categories") {
-      loader.value_map(node, C::Category);
-    } else if (key == "containers") {
-      loader.value_map(node, C::Container);
-    } else if (key == "colours") {
-      loader.value_map(node, C::Colour);
-    } else if (key == "sizes") {
-      loader.value_map(node, C::Size);
-    } else if (key == "locations") {
-      loader.value_map(node, C::Location);
-    } else if (key == "quantities") {
-      loader.value_map(node, C::Quantity);
-    } else if (key == "numbers") {
-      loader.value_map(node, C::Number);
-    } else if (key == "ordinals") {
-      loader.value_map(node, C::Ordinal);
-    } else if (key == "locality_nouns") {
-      loader.words(node, C::LocalityNoun, {});
-    } else if (key == "surfaces") {
-      loader.words(node, C::Surface, {});
-    } else if (key == "classifiers") {
-      loader.words(node, C::Classifier, {});
-    } else if (key == "rule_nouns") {
-      loader.words(node, C::RuleNoun, "rule");
-    } else if (key == "conjunctions") {
-      loader.words(node, C::Conjunction, {});
     } else if (key == "pronouns") {
       // A list (each pronoun singular), or singular / plural -> [words].
       if (node.IsMap()) {
@@ -309,14 +311,6 @@ Result<Lexicon> load_lexicon(const std::filesystem::path& path) {
       } else {
         loader.words(node, C::Pronoun, "singular");
       }
-    } else if (key == "relatives") {
-      loader.words(node, C::Relative, {});
-    } else if (key == "negations") {
-      loader.words(node, C::Negation, {});
-    } else if (key == "corrections") {
-      loader.words(node, C::Correction, {});
-    } else if (key == "drop") {
-      loader.words(node, C::Drop, {});
     } else if (key == "verbs") {
       loader.keyed(node, {{"place", C::PlaceVerb},
                           {"other", C::OtherVerb},
