@@ -324,7 +324,7 @@ struct Session::Impl {
   void listen_while_moving() {
     auto heard = speech->poll();
     if (!heard || heard->status != Utterance::Status::Heard) return;
-    if (understand(heard->text).intent != Intent::Stop) {
+    if (analyse(heard->text).command.intent != Intent::Stop) {
       heard_while_moving.push_back(*heard);
       return;
     }
@@ -337,7 +337,6 @@ struct Session::Impl {
     const auto viewpoint = understanding::viewpoint_from_string(cell.geometry().viewpoint);
     return understanding->analyse(text, options.language, viewpoint);
   }
-  Command understand(const std::string& text) { return analyse(text).command; }
 
   Result<Utterance> next_turn() {
     if (heard_while_moving.empty()) return speech->listen();

@@ -586,7 +586,6 @@ ClauseAnalysis analyse_clause(const std::vector<Token>& kept, const std::string&
     cmd.object = {};
     cmd.destination = {};
   }
-  cmd.complete = cmd.intent == Intent::Sort && cmd.object.name && cmd.destination.location;
 
   // The syntax tree: the verb as root, noun phrases as its children.
   out.tree.kind = "command";
@@ -654,8 +653,8 @@ Analysis Understanding::analyse(std::string_view text, std::string lang,
     if (cmd.intent == Intent::Sort) {
       if (!cmd.object.name) cmd.object.name = named;
       named = cmd.object.name;
-      cmd.complete = cmd.object.name && cmd.destination.location;
     }
+    cmd.complete = cmd.intent == Intent::Sort && cmd.object.name && cmd.destination.location;
     found.push_back(std::move(cmd));
   };
   for (std::size_t c = 0; c < spans.size(); ++c) {
