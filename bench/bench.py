@@ -26,6 +26,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
+from rotation import quaternion  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DATA = os.path.join(os.path.dirname(ROOT), "shared", "data")
 CONFIGS = os.path.join(ROOT, "configs")
@@ -150,7 +152,7 @@ class Bench:
                 m = yaml.safe_load(f)
             T = np.array(m["scene_pose"], dtype=float).reshape(4, 4)
             c = T[:3, :3] @ np.array(m["box_centre"]) + T[:3, 3]
-            q = rot_to_quat(T[:3, :3])
+            q = quaternion(T[:3, :3])
             sz = m["size"]
             objects.append(
                 f'<object id="{i}" category="{m["category"]}" name="{m["name"]}" '
@@ -458,14 +460,6 @@ class Bench:
                     r["stages"] = self.extra_stages[(r["pipeline"], r["scene"])]
                 rows.append(r)
         return rows
-
-
-def rot_to_quat(r):
-    w = math.sqrt(max(0.0, 1 + r[0, 0] + r[1, 1] + r[2, 2])) / 2
-    x = math.copysign(math.sqrt(max(0.0, 1 + r[0, 0] - r[1, 1] - r[2, 2])) / 2, r[2, 1] - r[1, 2])
-    y = math.copysign(math.sqrt(max(0.0, 1 - r[0, 0] + r[1, 1] - r[2, 2])) / 2, r[0, 2] - r[2, 0])
-    z = math.copysign(math.sqrt(max(0.0, 1 - r[0, 0] - r[1, 1] + r[2, 2])) / 2, r[1, 0] - r[0, 1])
-    return x, y, z, w
 
 
 def summarise(rows):

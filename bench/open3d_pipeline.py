@@ -22,7 +22,6 @@ TSV; process_ms is what a fresh process needs for that scene alone (import, mode
 loading and the pipeline).
 """
 import argparse
-import math
 import os
 import sys
 import time
@@ -31,6 +30,8 @@ T_IMPORT = time.perf_counter()
 import numpy as np  # noqa: E402
 import open3d as o3d  # noqa: E402
 import yaml  # noqa: E402
+
+from rotation import quaternion  # noqa: E402
 
 IMPORT_MS = (time.perf_counter() - T_IMPORT) * 1000.0
 
@@ -66,15 +67,6 @@ def features(cloud, voxel):
     fpfh = o3d.pipelines.registration.compute_fpfh_feature(
         down, o3d.geometry.KDTreeSearchParamHybrid(radius=voxel * 5, max_nn=100))
     return down, fpfh
-
-
-def quaternion(r):
-    """(x, y, z, w) of a rotation matrix."""
-    w = math.sqrt(max(0.0, 1 + r[0, 0] + r[1, 1] + r[2, 2])) / 2
-    x = math.copysign(math.sqrt(max(0.0, 1 + r[0, 0] - r[1, 1] - r[2, 2])) / 2, r[2, 1] - r[1, 2])
-    y = math.copysign(math.sqrt(max(0.0, 1 - r[0, 0] + r[1, 1] - r[2, 2])) / 2, r[0, 2] - r[2, 0])
-    z = math.copysign(math.sqrt(max(0.0, 1 - r[0, 0] - r[1, 1] + r[2, 2])) / 2, r[1, 0] - r[0, 1])
-    return x, y, z, w
 
 
 def map_xml(objects):

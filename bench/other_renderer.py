@@ -31,6 +31,8 @@ try:
 except ImportError:  # python3-numpy, python3-pil
     sys.exit(77)
 
+from rotation import quaternion  # noqa: E402
+
 DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shared", "data",
                     "ycb_fruit")
 # Mesh folder -> name, colour and model id in the truth (sortcell's model ids, so that
@@ -221,14 +223,6 @@ def rot_axis(axis, a):
     return np.eye(3) + math.sin(a) * k + (1 - math.cos(a)) * k @ k
 
 
-def quat(R):
-    w = math.sqrt(max(0.0, 1 + R[0, 0] + R[1, 1] + R[2, 2])) / 2
-    x = math.copysign(math.sqrt(max(0.0, 1 + R[0, 0] - R[1, 1] - R[2, 2])) / 2, R[2, 1] - R[1, 2])
-    y = math.copysign(math.sqrt(max(0.0, 1 - R[0, 0] + R[1, 1] - R[2, 2])) / 2, R[0, 2] - R[2, 0])
-    z = math.copysign(math.sqrt(max(0.0, 1 - R[0, 0] - R[1, 1] + R[2, 2])) / 2, R[1, 0] - R[0, 1])
-    return x, y, z, w
-
-
 class Placed:
     """A fruit in the scene: its mesh key, scale and pose (model frame -> robot frame)."""
 
@@ -256,7 +250,7 @@ class Placed:
         lo, hi = self.base.vertices.min(axis=0), self.base.vertices.max(axis=0)
         centre = self.R @ ((lo + hi) / 2 * self.scale) + self.t
         size = (hi - lo) * self.scale
-        q = quat(self.R)
+        q = quaternion(self.R)
         return (f'  <object id="{i}" category="fruit" name="{name}" colour="{colour}" '
                 f'x="{centre[0]:.6f}" y="{centre[1]:.6f}" z="{centre[2]:.6f}" '
                 f'qx="{q[0]:.6f}" qy="{q[1]:.6f}" qz="{q[2]:.6f}" qw="{q[3]:.6f}" '
