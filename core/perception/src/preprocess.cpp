@@ -295,6 +295,74 @@ double chromaticity_distance(const pcl::PointXYZRGBA& a, const pcl::PointXYZRGBA
   return (ca / (1.f + ca.sum()) - cb / (1.f + cb.sum())).norm();
 }
 
+Indices mixed_outline(const Cloud& image, const Indices& cluster,
+                      const MixedOutlineOptions& options) {
+  Indices mixed;
+  if (image.height <= 1 || cluster.empty()) return mixed;
+  const int w = static_cast<int>(image.width), h = static_cast<int>(image.height);
+  constexpr int kInside = 3, kBeyond = 2;  // pixels: past a ring or two of mixed ones
+  const auto contrast = static_cast<float>(options.min_contrast);
+  const auto step = static_cast<float>(options.min_step);
+  struct Pixel {
+    int index, u, v;
+  };
+  std::vector<Pixel> remaining;
+  remaining.reserve(cluster.size());
+  // Membership on the cluster's bounding box of the image grid.
+  int u0 = w, u1 = -1, v0 = h, v1 = -1;
+  for (int i : cluster) {
+    const Pixel q{i, i % w, i / w};
+    remaining.push_back(q);
+    u0 = std::min(u0, q.u), u1 = std::max(u1, q.u), v0 = std::min(v0, q.v), v1 = std::max(v1, q.v);
+  }
+  const int bw = u1 - u0 + 1;
+  std::vector<char> in(static_cast<std::size_t>(bw) * (v1 - v0 + 1), 0);
+  auto slot = [&](int u, int v) -> char& {
+    return in[static_cast<std::size_t>(v - v0) * bw + (u - u0)];
+  };
+  auto member = [&](int u, int v) {
+    return u >= u0 && u <= u1 && v >= v0 && v <= v1 && slot(u, v);
+  };
+  for (const Pixel& q : remaining) slot(q.u, q.v) = 1;
+  auto rgb = [&](const pcl::PointXYZRGBA& p) { return Eigen::Vector3f(p.r, p.g, p.b); };
+  for (int ring = 0; ring < options.rings; ++ring) {
+    std::vector<Pixel> kept;
+    const std::size_t before = mixed.size();
+    for (const Pixel& q : remaining) {
+      bool is_mixed = false;
+      for (auto [du, dv] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+        if (member(q.u + du, q.v + dv)) continue;  // not the outline this way
+        const int uo = q.u + kBeyond * du, vo = q.v + kBeyond * dv;
+        const int ui = q.u - kInside * du, vi = q.v - kInside * dv;
+        if (uo < 0 || uo >= w || vo < 0 || vo >= h || !member(ui, vi)) continue;
+        const auto& p = image[static_cast<std::size_t>(q.index)];
+        const auto& a = image[static_cast<std::size_t>(vi * w + ui)];
+        const auto& b = image[static_cast<std::size_t>(vo * w + uo)];
+        // Beyond must be a surface behind (NaN fails: a pixel without a return may have
+        // no colour either), and of another colour than the inside.
+        if (!(b.z > p.z + step) || (rgb(a) - rgb(b)).norm() < contrast) continue;
+        // A bled pixel shows the surface behind as it is, not a blend: at most half as far
+        // from its colour as from the inside's (a rim shaded darker, or blended over a
+        // pixel's width, lies between the two).
+        if ((rgb(p) - rgb(b)).norm() < 0.5f * (rgb(p) - rgb(a)).norm() &&
+            chromaticity_distance(p, b) < 0.5 * chromaticity_distance(p, a)) {
+          is_mixed = true;
+          break;
+        }
+      }
+      if (is_mixed)
+        mixed.push_back(q.index);
+      else
+        kept.push_back(q);
+    }
+    if (mixed.size() == before) break;
+    // Taken out after the ring, so that each ring is judged on the outline as it was.
+    for (std::size_t k = before; k < mixed.size(); ++k) slot(mixed[k] % w, mixed[k] / w) = 0;
+    remaining.swap(kept);
+  }
+  return mixed;
+}
+
 Clusters organised_clusters(const Cloud& organised, const Indices& indices,
                             const ClusterOptions& options) {
   const int w = static_cast<int>(organised.width), h = static_cast<int>(organised.height);

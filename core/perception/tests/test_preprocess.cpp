@@ -1,8 +1,11 @@
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
+#include <unordered_set>
 
 #include "scene_fixture.hpp"
 #include "sortcell/perception/preprocess.hpp"
@@ -215,4 +218,87 @@ TEST_CASE(
   CHECK(from_cloud->coefficients == from_positions->coefficients);
   CHECK(above_plane(kept, *from_positions, 0.005, 0.3) ==
         above_plane(*moved, kept.inside, *from_cloud, 0.005, 0.3));
+}
+
+namespace {
+// A sphere on the grey table, clustered after its depth bled one or two pixels to the
+// left and right over its outline, as a stereo camera's matching window bleeds it: those
+// table pixels take the nearest sphere pixel's depth on their row and keep the table's
+// colour.
+struct Bled {
+  sortcell::Cloud::Ptr frame;  // camera frame
+  Indices cluster, bled;
+};
+Bled bled_sphere(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+  Bled out;
+  out.frame = fixture::render({{{0.55, 0.0, 0.04}, 0.04, r, g, b}}, kCamera, true, 320, 240, 262.5);
+  auto& f = *out.frame;
+  const int w = static_cast<int>(f.width), n = static_cast<int>(f.size());
+  // Looking straight down, the table lies at depth 0.9 m and the sphere above it.
+  const auto sphere = [&](int i) { return i >= 0 && i < n && f[i].z < 0.897f; };
+  std::vector<int> source(f.size(), -1);
+  for (int i = 0; i < n; ++i)
+    for (int shift : {1, 2})
+      for (int side : {-1, 1})
+        if (!sphere(i) && source[i] < 0 && sphere(i + side * shift) &&
+            (i + side * shift) / w == i / w)
+          source[i] = i + side * shift;
+  for (int i = 0; i < n; ++i) {
+    if (source[i] < 0) continue;
+    const float scale = f[source[i]].z / f[i].z;
+    f[i].x *= scale, f[i].y *= scale, f[i].z = f[source[i]].z;
+    out.bled.push_back(i);
+  }
+  auto cloud = to_robot_frame(f, kCamera);
+  const Indices objects = above_plane(*cloud, finite_points(*cloud), Plane{}, 0.005, 0.3);
+  const Clusters clusters = organised_clusters(*cloud, objects, ClusterOptions{});
+  REQUIRE(clusters.size() == 1);
+  out.cluster = clusters.front();
+  return out;
+}
+
+Indices sorted(Indices v) {
+  std::sort(v.begin(), v.end());
+  return v;
+}
+}  // namespace
+
+TEST_CASE("depth bled over an outline is peeled by its colour; the object's own pixels stay") {
+  const Bled red = bled_sphere(200, 20, 20);
+  REQUIRE(red.bled.size() > 40);
+  const std::unordered_set<int> in(red.cluster.begin(), red.cluster.end());
+  for (int i : red.bled) REQUIRE(in.count(i));  // they joined the sphere's cluster
+  CHECK(sorted(mixed_outline(*red.frame, red.cluster, MixedOutlineOptions{})) == red.bled);
+
+  MixedOutlineOptions one_ring;
+  one_ring.rings = 1;
+  CHECK(mixed_outline(*red.frame, red.cluster, one_ring).size() < red.bled.size());
+  // The table lies at most 8 cm (the sphere's height) behind the outline.
+  MixedOutlineOptions deeper;
+  deeper.min_step = 0.09;
+  CHECK(mixed_outline(*red.frame, red.cluster, deeper).empty());
+
+  // A sphere of the table's colour gives nothing to tell the bled pixels by.
+  const Bled grey = bled_sphere(195, 195, 185);
+  CHECK(mixed_outline(*grey.frame, grey.cluster, MixedOutlineOptions{}).empty());
+
+  // Without the image grid there is no outline.
+  const auto loose = extract(*red.frame, red.cluster);
+  Indices all(loose->size());
+  std::iota(all.begin(), all.end(), 0);
+  CHECK(mixed_outline(*loose, all, MixedOutlineOptions{}).empty());
+}
+
+TEST_CASE("beyond an outline, a pixel without a return tells nothing of its colour") {
+  // As a renderer writes them: no return, colour black. The outline's pixels darkened
+  // to black as well would be nearer it than the sphere's inside in every measure.
+  Bled red = bled_sphere(200, 20, 20);
+  auto& f = *red.frame;
+  const std::unordered_set<int> in(red.cluster.begin(), red.cluster.end());
+  for (int i = 0; i < static_cast<int>(f.size()); ++i)
+    if (!in.count(i)) f[i].x = f[i].y = f[i].z = std::numeric_limits<float>::quiet_NaN();
+  for (int i : red.bled) f[i].r = f[i].g = f[i].b = 0;
+  for (int i = 0; i < static_cast<int>(f.size()); ++i)
+    if (!in.count(i)) f[i].r = f[i].g = f[i].b = 0;
+  CHECK(mixed_outline(f, red.cluster, MixedOutlineOptions{}).empty());
 }

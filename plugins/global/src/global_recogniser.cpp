@@ -137,6 +137,15 @@ class GlobalRecogniser final : public Recogniser {
                      "(a Kinect v1's: 0.0032); 0 = cluster_tolerance everywhere"),
         param_int("cluster_pixel_radius", 2, 1, 8, "organised clustering neighbourhood (pixels)"),
         param_int("min_cluster_points", 40, 3, 1000000, "smaller clusters are noise"),
+        param_int("mixed_outline_rings", 2, 0, 8,
+                  "pixels a cluster's outline is peeled where it shows the colour of the "
+                  "surface behind it (depth bled over the edge); 0 = keep every point"),
+        param_double("mixed_outline_contrast", 40.0, 0.0, 442.0,
+                     "least RGB distance (0-255) between a cluster and the surface beyond its "
+                     "outline for the outline to be peeled there"),
+        param_double("mixed_outline_step", 0.015, 0.0, 1.0,
+                     "least depth step from a cluster's outline to the surface beyond it for "
+                     "the outline to be peeled there (m)"),
         param_int("max_cluster_points", 200000, 10, 10000000, "larger clusters are dropped"),
         param_string("descriptor", "none", "global shape descriptor (none: size and colour only)",
                      {"none", "vfh", "cvfh", "esf"}),
@@ -324,6 +333,9 @@ class GlobalRecogniser final : public Recogniser {
     max_height_ = p.get_double("max_object_height");
     min_height_ = p.get_double("min_height");
     min_height_noise_ = p.get_double("min_height_noise");
+    mixed_outline_.rings = static_cast<int>(p.get_int("mixed_outline_rings"));
+    mixed_outline_.min_contrast = p.get_double("mixed_outline_contrast");
+    mixed_outline_.min_step = p.get_double("mixed_outline_step");
     cluster_.tolerance = p.get_double("cluster_tolerance");
     cluster_.range_tolerance = p.get_double("cluster_range_tolerance");
     cluster_.pixel_radius = static_cast<int>(p.get_int("cluster_pixel_radius"));
@@ -457,7 +469,8 @@ class GlobalRecogniser final : public Recogniser {
     const pp::Indices above = pp::above_plane(robot_frame_, plane, floor_height_, max_height_);
     stage("plane");
 
-    const pp::Clusters clusters = pp::cluster(*cloud, above, cluster_);
+    pp::Clusters clusters = pp::cluster(*cloud, above, cluster_);
+    if (mixed_outline_.rings > 0) peel_mixed_outlines(*frame.cloud, clusters);
     stage("cluster");
 
     TableFrame table;
@@ -514,6 +527,28 @@ class GlobalRecogniser final : public Recogniser {
   }
 
  private:
+  // Outline pixels that show what lies beyond a cluster leave it and the frame: a depth
+  // that bled over an edge is no measurement of either surface.
+  void peel_mixed_outlines(const Cloud& image, pp::Clusters& clusters) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (auto& c : clusters) {
+      const pp::Indices mixed = pp::mixed_outline(image, c, mixed_outline_);
+      if (mixed.empty()) continue;
+      log().debug("cluster of {} points: {} outline points show the surface behind it", c.size(),
+                  mixed.size());
+      for (int i : mixed) {
+        auto& p = robot_frame_.cloud[static_cast<std::size_t>(i)];
+        p.x = p.y = p.z = nan;
+      }
+      std::erase_if(c, [&](int i) {
+        return !std::isfinite(robot_frame_.cloud[static_cast<std::size_t>(i)].z);
+      });
+    }
+    std::erase_if(clusters, [&](const pp::Indices& c) {
+      return static_cast<int>(c.size()) < cluster_.min_size;
+    });
+  }
+
   // The correction under which the clusters look most like fruit of the library: each
   // cluster's colour histogram (on a sample of its points) is taken again under each
   // candidate, and the candidate whose clusters lie nearest their nearest views (each
@@ -1908,6 +1943,7 @@ class GlobalRecogniser final : public Recogniser {
   bool crop_ = true;
   double plane_max_offset_ = 0.05, max_height_ = 0.3, min_height_ = 0.006;
   double min_height_noise_ = 0.0021;
+  pp::MixedOutlineOptions mixed_outline_;
   double icp_min_inliers_ = 0.6, icp_max_rms_ = 0.0027, icp_max_rms_noise_ = 0.0017;
   double rms_bound_ = 0.0027;    // icp_max_rms_ grown by this frame's noise (set per frame)
   double floor_height_ = 0.006;  // min_height_ grown by this frame's noise (set per frame)

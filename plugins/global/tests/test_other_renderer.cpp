@@ -10,6 +10,12 @@
 // (3 mm about the plane, 1.7 mm): with the table height fixed at `min_height` ten patches
 // of it were reported as unknown objects; grown with the noise, none may be.
 //
+// Its camera's depth bleeds a pixel or two over each outline, so every cluster holds a
+// rim of pixels at the fruit's depth in the table's colour: 4-7 mm wider, with the
+// table's colour in the histogram, several clusters of its "apart" scene of seed 5 match
+// no view. With those pixels peeled (`mixed_outline_rings`) each fruit must be named by
+// its views; without, the fallback has to name one.
+//
 // In its "touching" scene of seed 14 a red can of an apple's size (7 x 7 x 6 cm) stands
 // among the fruit. Fitted from seeds, an apple model explains its points as closely as a
 // fruit's, but a third more of them lie on one plane (the lid) than of the apple's own
@@ -21,10 +27,12 @@
 #include <doctest/doctest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "sortcell/conformance/environment.hpp"
 #include "sortcell/conformance/recogniser_contract.hpp"
@@ -73,10 +81,9 @@ std::optional<Rendered> rendered(const TestEnvironment& env, const std::string& 
   return r;
 }
 
-// The scene recognised with `extra` parameters (", name: value ...") and scored as
-// `sortcell eval` scores: name (apples: and colour), centre within 2 cm.
-perception::SceneScore scored(TestEnvironment& env, const Rendered& scene,
-                              const std::string& extra = "") {
+// The objects the recogniser names in the scene, with `extra` parameters (", name: value").
+std::vector<SceneObject> recognised(TestEnvironment& env, const Rendered& scene,
+                                    const std::string& extra = "") {
   auto lib = open_library(SORTCELL_TEST_PLUGIN);
   auto recogniser =
       configured<Recogniser>(*lib, env,
@@ -84,11 +91,25 @@ perception::SceneScore scored(TestEnvironment& env, const Rendered& scene,
                                  "', descriptor: none, icp: all" + extra + "}");
   auto result = recogniser->recognise(scene.frame);
   REQUIRE(result.ok());
-  SemanticMap recognised;
-  recognised.objects = result->objects;
-  perception::SceneScore score = perception::score_scene(recognised, scene.truth);
+  return result->objects;
+}
+
+// The scene recognised so and scored as `sortcell eval` scores: name (apples: and
+// colour), centre within 2 cm.
+perception::SceneScore scored(TestEnvironment& env, const Rendered& scene,
+                              const std::string& extra = "") {
+  SemanticMap map;
+  map.objects = recognised(env, scene, extra);
+  perception::SceneScore score = perception::score_scene(map, scene.truth);
   for (const auto& note : score.notes) MESSAGE(note);
   return score;
+}
+
+int named_by_fallback(const std::vector<SceneObject>& objects) {
+  return static_cast<int>(std::count_if(objects.begin(), objects.end(), [](const SceneObject& o) {
+    const auto by = o.extra.find("recognised_by");
+    return by != o.extra.end() && by->second == "fallback";
+  }));
 }
 }  // namespace
 
@@ -101,6 +122,15 @@ TEST_CASE("fruit apart in a scene of another renderer and depth camera are all n
   CHECK(score.accurate == 7);
   CHECK(score.false_positives == 0);
   CHECK(score.unknown == 0);
+}
+
+TEST_CASE("fruit whose depth bled over their outlines are named by their views") {
+  TestEnvironment env;
+  const auto scene = rendered(env, "apart", 5);
+  if (!scene) return;
+  CHECK(scored(env, *scene).accurate == 7);
+  CHECK(named_by_fallback(recognised(env, *scene)) == 0);
+  CHECK(named_by_fallback(recognised(env, *scene, ", mixed_outline_rings: 0")) > 0);
 }
 
 TEST_CASE("a can of an apple's size and colour is not named apple: its lid is flat") {

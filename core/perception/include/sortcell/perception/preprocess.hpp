@@ -141,6 +141,24 @@ Clusters euclidean_clusters(const Cloud& cloud, const Indices& indices,
 // organised_clusters when the cloud is organised (height > 1), else euclidean_clusters.
 Clusters cluster(const Cloud& cloud, const Indices& indices, const ClusterOptions& options);
 
+// Depth that bled over an object's outline: a stereo or structured-light sensor whose
+// matching window lies half on a near surface gives the pixels beside it that surface's
+// depth, and a colour image registered a pixel off does the same to the colours. Such
+// a pixel joins the near object's cluster but shows the colour of what lies beyond it.
+struct MixedOutlineOptions {
+  int rings = 2;             // peeled at most this many pixels deep
+  double min_contrast = 40;  // least RGB distance (0-255) between inside and beyond
+  double min_step = 0.015;   // beyond must lie this much farther from the camera (m)
+};
+
+// The pixels of a cluster's outline (on the image grid of `image`: the frame in the
+// camera's coordinates, as it came) whose colour is less than half as far from that of
+// the surface 2 pixels beyond as from the cluster's 3 pixels inside, in RGB and in
+// chromaticity alike, where that surface lies behind and is of another colour; peeled
+// ring by ring. An unorganised cloud has none.
+Indices mixed_outline(const Cloud& image, const Indices& cluster,
+                      const MixedOutlineOptions& options);
+
 // The selected points copied into a new unorganised cloud.
 Cloud::Ptr extract(const Cloud& cloud, const Indices& indices);
 
