@@ -336,8 +336,8 @@ Indices mixed_outline(const Cloud& image, const Indices& cluster,
         const int ui = q.u - kInside * du, vi = q.v - kInside * dv;
         if (uo < 0 || uo >= w || vo < 0 || vo >= h || !member(ui, vi)) continue;
         const auto& p = image[static_cast<std::size_t>(q.index)];
-        const auto& a = image[static_cast<std::size_t>(vi * w + ui)];
-        const auto& b = image[static_cast<std::size_t>(vo * w + uo)];
+        const auto& a = image.at(ui, vi);
+        const auto& b = image.at(uo, vo);
         // Beyond must be a surface behind (NaN fails: a pixel without a return may have
         // no colour either), and of another colour than the inside.
         if (!(b.z > p.z + step) || (rgb(a) - rgb(b)).norm() < contrast) continue;
