@@ -25,16 +25,15 @@
 // python3-scipy); skipped without.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "sortcell/conformance/environment.hpp"
+#include "sortcell/conformance/helper_script.hpp"
 #include "sortcell/conformance/recogniser_contract.hpp"
 #include "sortcell/perception/evaluation.hpp"
 #include "sortcell/recogniser.hpp"
@@ -59,13 +58,7 @@ std::optional<Rendered> rendered(const TestEnvironment& env, const std::string& 
   const std::string command = std::string(SORTCELL_PYTHON3) + " '" + SORTCELL_OTHER_RENDERER +
                               "' --set " + set + " --seed " + std::to_string(seed) + " --out '" +
                               out.string() + "'";
-  const int status = std::system(command.c_str());
-  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) == 77 ||
-      WEXITSTATUS(status) == 127) {
-    MESSAGE("python3 with numpy, PIL and scipy missing, skipped: " << command);
-    return std::nullopt;
-  }
-  REQUIRE_MESSAGE(WEXITSTATUS(status) == 0, command);
+  if (!run_helper_script(command, "python3 with numpy, PIL and scipy")) return std::nullopt;
   const fs::path scene = out / ("scene_" + std::to_string(seed));
   auto cloud = scene::load_cloud(scene / "scene.pcd");
   REQUIRE_MESSAGE(cloud.ok(), cloud.message());

@@ -1,11 +1,10 @@
 // The generic and SceneSource contracts, and the pcd source's own behaviour, on the real plugin.
-#include <sys/wait.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
 
+#include "sortcell/conformance/helper_script.hpp"
 #include "sortcell/conformance/plugin_contract.hpp"
 #include "sortcell/conformance/scene_source_contract.hpp"
 #include "sortcell/scene/camera_io.hpp"
@@ -18,6 +17,7 @@ namespace fs = std::filesystem;
 using sortcell::Cloud;
 using sortcell::Frame;
 using sortcell::SceneSource;
+using sortcell::conformance::run_helper_script;
 using sortcell::conformance::TestEnvironment;
 
 // A small organised frame: a plane 1 m in front of the camera, marked by `tag` in red.
@@ -43,8 +43,8 @@ Cloud small_frame(std::uint8_t tag, std::uint32_t w = 8, std::uint32_t h = 6) {
 sortcell::Camera small_camera(double x) {
   sortcell::Camera camera;
   camera.intrinsics = {8, 6, 525, 525, 3.5, 2.5};
-  camera.T_robot_camera = Eigen::Translation3d(x, 0, 0.75) *
-                          Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
+  camera.T_robot_camera =
+      Eigen::Translation3d(x, 0, 0.75) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
   return camera;
 }
 
@@ -62,11 +62,10 @@ struct PcdTraits {
   static std::string valid_params() { return "{path: '" + g_folder.string() + "'}"; }
   static std::string frame_params() { return valid_params(); }
   static std::vector<std::string> invalid_params() {
-    return {"{path: '" + (g_folder / "nothing_here").string() + "'}",
-            "{path: '" + g_folder.string() + "', camera: '" + (g_folder / "none.yaml").string() +
-                "'}",
-            "{path: '" + (g_folder / "seq_%03d.pcd").string() + "'}",
-            "{}"};
+    return {
+        "{path: '" + (g_folder / "nothing_here").string() + "'}",
+        "{path: '" + g_folder.string() + "', camera: '" + (g_folder / "none.yaml").string() + "'}",
+        "{path: '" + (g_folder / "seq_%03d.pcd").string() + "'}", "{}"};
   }
   static bool exercise(SceneSource& s, TestEnvironment&) { return s.grab().ok(); }
 };
@@ -87,7 +86,9 @@ TEST_CASE("pcd: a numbered sequence in order, then a clear end; loop starts agai
   for (int i = 1; i <= 3; ++i) {
     char name[32];
     std::snprintf(name, sizeof(name), "scene_%03d.pcd", i);
-    REQUIRE(sortcell::scene::save_cloud_binary(dir / name, small_frame(static_cast<std::uint8_t>(i))).ok());
+    REQUIRE(
+        sortcell::scene::save_cloud_binary(dir / name, small_frame(static_cast<std::uint8_t>(i)))
+            .ok());
   }
   auto source = open_source(env, "{path: '" + (dir / "scene_%03d.pcd").string() + "'}");
   for (int i = 1; i <= 3; ++i) {
@@ -102,7 +103,8 @@ TEST_CASE("pcd: a numbered sequence in order, then a clear end; loop starts agai
   REQUIRE_FALSE(end.ok());
   CHECK(end.message().find("no more frames: all 3 frame(s) were delivered") != std::string::npos);
 
-  auto looping = open_source(env, "{path: '" + (dir / "scene_%03d.pcd").string() + "', loop: true}");
+  auto looping =
+      open_source(env, "{path: '" + (dir / "scene_%03d.pcd").string() + "', loop: true}");
   for (int i = 0; i < 4; ++i) REQUIRE(looping->grab().ok());
   CHECK(looping->grab()->cloud->at(3, 3).r == 2);  // 1 2 3 1 2
 }
@@ -126,8 +128,8 @@ TEST_CASE("pcd: the camera comes from the parameter, else camera.yaml beside, el
   REQUIRE(second.ok());
   CHECK(second->camera.T_robot_camera.translation().x() == 0.1);  // the cell's
 
-  auto fixed = open_source(env, "{path: '" + dir.string() + "', camera: '" +
-                                    (dir / "fixed.yaml").string() + "'}");
+  auto fixed = open_source(
+      env, "{path: '" + dir.string() + "', camera: '" + (dir / "fixed.yaml").string() + "'}");
   CHECK(fixed->grab()->camera.T_robot_camera.translation().x() == 0.9);
 
   // A malformed camera.yaml beside the scene is reported with its file and line.
@@ -187,8 +189,8 @@ TEST_CASE("pcd: a scene written by another tool (raw binary PCD, nested camera, 
   {
     std::ofstream out(dir / "scene.pcd", std::ios::binary);
     out << "# .PCD v0.7 - written by hand\nVERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\n"
-        << "TYPE F F F F\nCOUNT 1 1 1 1\nWIDTH " << w << "\nHEIGHT " << h << "\nPOINTS "
-        << w * h << "\nDATA binary\n";
+        << "TYPE F F F F\nCOUNT 1 1 1 1\nWIDTH " << w << "\nHEIGHT " << h << "\nPOINTS " << w * h
+        << "\nDATA binary\n";
     for (std::uint32_t i = 0; i < w * h; ++i) {
       const float nan = std::numeric_limits<float>::quiet_NaN();
       float xyz[3] = {0.01f * static_cast<float>(i), 0.0f, 0.8f};
@@ -235,13 +237,7 @@ TEST_CASE("pcd: a scene rendered by an independent ray caster (Python and numpy)
   fs::create_directories(dir);
   const std::string command = std::string(SORTCELL_PYTHON3) + " '" + SORTCELL_RAYCAST_SCRIPT +
                               "' '" + SORTCELL_RAYCAST_MESH + "' '" + dir.string() + "'";
-  const int status = std::system(command.c_str());
-  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) == 77 ||
-      WEXITSTATUS(status) == 127) {
-    MESSAGE("python3 with numpy missing, skipped: " << command);
-    return;
-  }
-  REQUIRE_MESSAGE(WEXITSTATUS(status) == 0, command);
+  if (!run_helper_script(command, "python3 with numpy")) return;
   std::size_t hits = 0, apple_hits = 0;
   std::ifstream(dir / "hits.txt") >> hits >> apple_hits;
   REQUIRE(apple_hits > 500);
