@@ -296,9 +296,10 @@ TEST_CASE("beyond an outline, a pixel without a return tells nothing of its colo
   auto& f = *red.frame;
   const std::unordered_set<int> in(red.cluster.begin(), red.cluster.end());
   for (int i = 0; i < static_cast<int>(f.size()); ++i)
-    if (!in.count(i)) f[i].x = f[i].y = f[i].z = std::numeric_limits<float>::quiet_NaN();
+    if (!in.count(i)) {
+      f[i].x = f[i].y = f[i].z = std::numeric_limits<float>::quiet_NaN();
+      f[i].r = f[i].g = f[i].b = 0;
+    }
   for (int i : red.bled) f[i].r = f[i].g = f[i].b = 0;
-  for (int i = 0; i < static_cast<int>(f.size()); ++i)
-    if (!in.count(i)) f[i].r = f[i].g = f[i].b = 0;
   CHECK(mixed_outline(f, red.cluster, MixedOutlineOptions{}).empty());
 }

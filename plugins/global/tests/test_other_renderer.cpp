@@ -30,6 +30,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sortcell/conformance/environment.hpp"
@@ -87,15 +88,19 @@ std::vector<SceneObject> recognised(TestEnvironment& env, const Rendered& scene,
   return result->objects;
 }
 
-// The scene recognised so and scored as `sortcell eval` scores: name (apples: and
+// Objects recognised in the scene, scored as `sortcell eval` scores: name (apples: and
 // colour), centre within 2 cm.
-perception::SceneScore scored(TestEnvironment& env, const Rendered& scene,
-                              const std::string& extra = "") {
+perception::SceneScore score_of(const Rendered& scene, std::vector<SceneObject> objects) {
   SemanticMap map;
-  map.objects = recognised(env, scene, extra);
+  map.objects = std::move(objects);
   perception::SceneScore score = perception::score_scene(map, scene.truth);
   for (const auto& note : score.notes) MESSAGE(note);
   return score;
+}
+
+perception::SceneScore scored(TestEnvironment& env, const Rendered& scene,
+                              const std::string& extra = "") {
+  return score_of(scene, recognised(env, scene, extra));
 }
 
 int named_by_fallback(const std::vector<SceneObject>& objects) {
@@ -121,8 +126,9 @@ TEST_CASE("fruit whose depth bled over their outlines are named by their views")
   TestEnvironment env;
   const auto scene = rendered(env, "apart", 5);
   if (!scene) return;
-  CHECK(scored(env, *scene).accurate == 7);
-  CHECK(named_by_fallback(recognised(env, *scene)) == 0);
+  const auto objects = recognised(env, *scene);
+  CHECK(named_by_fallback(objects) == 0);
+  CHECK(score_of(*scene, objects).accurate == 7);
   CHECK(named_by_fallback(recognised(env, *scene, ", mixed_outline_rings: 0")) > 0);
 }
 
