@@ -296,13 +296,15 @@ class GlobalRecogniser final : public Recogniser {
                    "seen)"),
         param_double("seed_spacing", 0.02, 0.0, 0.1,
                      "a cluster the fallback and the axis fit name nothing in is fitted by the "
-                     "models of its colour (but the elongated ones) started at seeds this far "
-                     "apart over it (m); 0 = off"),
+                     "models of its colour started at seeds this far apart over it (m); 0 = off"),
         param_double("seed_max_continued", 0.05, 0.0, 1.0,
                      "a seeded fit whose outline the surface goes on past (a neighbouring pixel "
                      "within 6 mm in depth and of its colour) on more than this share is "
                      "refused: a fruit model fitted to a patch of a can, a mug or a larger "
                      "fruit; 1 = no check"),
+        param_double("seed_max_continued_elongated", 0.25, 0.0, 1.0,
+                     "seed_max_continued for the elongated models (a banana): a long side "
+                     "lies against its neighbours over more of its outline"),
         param_double("seed_max_flat_excess", 0.23, 0.0, 1.0,
                      "a seeded fit whose points lie on one plane (within 2.5 mm) by more than "
                      "this share beyond the model's own surface turned to the camera is "
@@ -361,6 +363,7 @@ class GlobalRecogniser final : public Recogniser {
     axis_fit_ = p.get_bool("axis_fit");
     seed_spacing_ = p.get_double("seed_spacing");
     seed_max_continued_ = p.get_double("seed_max_continued");
+    seed_max_continued_elongated_ = p.get_double("seed_max_continued_elongated");
     seed_max_flat_excess_ = p.get_double("seed_max_flat_excess");
     colour_correction_ = p.get_bool("colour_correction");
     colour_prior_ = p.get_double("colour_correction_prior");
@@ -979,10 +982,11 @@ class GlobalRecogniser final : public Recogniser {
 
   // A cluster the fallback names nothing in (a smooth lemon against a box, half a
   // carambola in a pile: too few local features for it). Seeds are spread over the
-  // cluster, `seed_spacing` apart; each model of the colour seen around a seed (but the
-  // elongated ones, whose axis a seed does not give: the axis fit's) is started there,
-  // its centre pushed from the seed away from the camera by half its middle extent,
-  // resting at four yaws (two when symmetric), and screened on the cluster's points
+  // cluster, `seed_spacing` apart; each model of the colour seen around a seed is started
+  // there, its centre pushed from the seed away from the camera by half its middle extent,
+  // resting at four yaws (two when symmetric; eight when elongated, whose axis a seed does
+  // not give: a banana beside another fruit or banana, which the axis fit does not take, as
+  // the cluster is not elongated), and screened on the cluster's points
   // around it. Each model's best-screened starts are fitted and sized like the
   // fallback's objects, and of those that pass, the one that explains the most points
   // wins (a lemon fits a patch of a peach about as well as the peach does, but explains
@@ -1025,7 +1029,7 @@ class GlobalRecogniser final : public Recogniser {
       const Eigen::Vector3d ray = (mean - table.camera).normalized();
       for (int k = 0; k < static_cast<int>(views_.library().models.size()); ++k) {
         const auto& model = views_.model(k);
-        if (model.colour != colour || model_axis(k).elongated) continue;
+        if (model.colour != colour) continue;
         Eigen::Vector3d sorted = model.extents;
         std::sort(sorted.data(), sorted.data() + 3);
         const Eigen::Vector3d centre = mean + 0.5 * sorted(1) * ray;
@@ -1035,7 +1039,7 @@ class GlobalRecogniser final : public Recogniser {
           if ((cloud[i].getVector3fMap().cast<double>() - centre).squaredNorm() <= reach2)
             local.push_back(i);
         if (static_cast<int>(local.size()) < cluster_.min_size) continue;
-        const int yaws = model.symmetric ? 2 : 4;
+        const int yaws = model.symmetric ? 2 : model_axis(k).elongated ? 8 : 4;
         for (int y = 0; y < yaws; ++y) {
           Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
           pose.linear() =
@@ -1089,8 +1093,13 @@ class GlobalRecogniser final : public Recogniser {
           m.id, s, sized.inliers, sized.rms, sized.violated, explained.size(), continued);
       const std::unordered_set<int> own(explained.begin(), explained.end());
       const double covered = seen_surface(frame, st.model, leaning_, sized.pose, s, &own).covered;
-      if (continued > seed_max_continued_ || sized.violated > kAxisMaxViolation ||
-          covered < kSeedMinCoverage || (best && best->explained >= explained.size()))
+      // A banana's pose rests on more of it than a round fruit's: it is held to the axis
+      // fit's coverage, and its long side may lie against more neighbours.
+      const bool elongated = model_axis(st.model).elongated;
+      const double max_continued = elongated ? seed_max_continued_elongated_ : seed_max_continued_;
+      if (continued > max_continued || sized.violated > kAxisMaxViolation ||
+          covered < (elongated ? kAxisMinCoverage : kSeedMinCoverage) ||
+          (best && best->explained >= explained.size()))
         continue;
       const double flat = seed_max_flat_excess_ > 0
                               ? flat_excess(cloud, explained, table, {st.model, sized.pose, s})
@@ -1974,7 +1983,8 @@ class GlobalRecogniser final : public Recogniser {
   ModelSurface leaning_ = ModelSurface::whole;
   bool axis_fit_ = true;
   double seed_spacing_ = 0.02;
-  double seed_max_continued_ = 0.05, seed_max_flat_excess_ = 0.23;
+  double seed_max_continued_ = 0.05, seed_max_continued_elongated_ = 0.25;
+  double seed_max_flat_excess_ = 0.23;
   bool colour_correction_ = true;
   double colour_prior_ = 1.5;
   std::vector<Axis> model_axes_;  // each model cloud's principal axis (fit_along_axis)

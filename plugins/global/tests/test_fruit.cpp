@@ -52,6 +52,12 @@
 // fallback names nothing in their cluster. Fitted from the seeds spread over it, the
 // lemon must be placed within 5 mm.
 //
+// Two bananas of H seed 2005 touching end to side, fully in view: one cluster, too
+// little of it elongated for the axis fit and too smooth for the fallback. Started from
+// the seeds at eight yaws, one banana is fitted and the other named in what it leaves;
+// both must be placed within 1 cm. Their outline meets the other banana over much of
+// what the sensor returns beside it, so the elongated models' outline test is looser.
+//
 // The distractors of H seed 6012: fitted from seeds, a fruit model takes a patch of a
 // can, whose surface goes on past the model's outline and whose points lie flat; refused
 // for either, no fruit may be named on any distractor.
@@ -304,6 +310,18 @@ TEST_CASE("a cluster the fallback names nothing in is fitted from seeds: a lemon
                                             {0.435, -0.048, 0.025}, ", seed_spacing: 0");
   CHECK(seeded < 0.005);
   CHECK(unseeded > 0.02);  // the test has teeth: without the seeds no lemon is named there
+}
+
+TEST_CASE("a cluster of two touching bananas is fitted from seeds") {
+  const render::SyntheticScene scene = rendered("H", 2005);
+  const Frame frame = frame_of(scene, "dataset H, seed 2005");
+  for (const Eigen::Vector3d& near :
+       {Eigen::Vector3d(0.571, -0.206, 0.018), Eigen::Vector3d(0.455, -0.175, 0.047)}) {
+    const SceneObject& banana = truth_near(scene, "banana", near);
+    CHECK(error_of(frame, banana, "") < 0.01);
+    // Teeth: held to the round fruit's outline test, neither banana is named.
+    CHECK(error_of(frame, banana, ", seed_max_continued_elongated: 0.05") > 0.02);
+  }
 }
 
 TEST_CASE("a seeded fit whose outline the surface goes on past is refused: fruit on a can") {
