@@ -160,14 +160,19 @@ const SceneObject& truth_near(const render::SyntheticScene& scene, const std::st
   return *found;
 }
 
-// The distance (m) from `truth` to the recognised object of its name nearest it (1 m
-// when there is none), with `extra` parameters.
-double error_of(const Frame& frame, const SceneObject& truth, const std::string& extra) {
+// The distance (m) from `truth` to the object of its name among `objects` nearest it (1 m
+// when there is none).
+double error_in(const std::vector<SceneObject>& objects, const SceneObject& truth) {
   double best = 1.0;
-  for (const SceneObject& o : recognised(frame, extra))
+  for (const SceneObject& o : objects)
     if (o.name == truth.name)
       best = std::min(best, (o.pose.translation() - truth.pose.translation()).norm());
   return best;
+}
+
+// error_in the objects recognised in `frame` with `extra` parameters.
+double error_of(const Frame& frame, const SceneObject& truth, const std::string& extra) {
+  return error_in(recognised(frame, extra), truth);
 }
 
 // error_of for the truth object `name` near `near` in the frame of `scene` (called
@@ -315,12 +320,14 @@ TEST_CASE("a cluster the fallback names nothing in is fitted from seeds: a lemon
 TEST_CASE("a cluster of two touching bananas is fitted from seeds") {
   const render::SyntheticScene scene = rendered("H", 2005);
   const Frame frame = frame_of(scene, "dataset H, seed 2005");
+  const auto seeded = recognised(frame, "");
+  // Teeth: held to the round fruit's outline test, neither banana is named.
+  const auto held_as_round = recognised(frame, ", seed_max_continued_elongated: 0.05");
   for (const Eigen::Vector3d& near :
        {Eigen::Vector3d(0.571, -0.206, 0.018), Eigen::Vector3d(0.455, -0.175, 0.047)}) {
     const SceneObject& banana = truth_near(scene, "banana", near);
-    CHECK(error_of(frame, banana, "") < 0.01);
-    // Teeth: held to the round fruit's outline test, neither banana is named.
-    CHECK(error_of(frame, banana, ", seed_max_continued_elongated: 0.05") > 0.02);
+    CHECK(error_in(seeded, banana) < 0.01);
+    CHECK(error_in(held_as_round, banana) > 0.02);
   }
 }
 
