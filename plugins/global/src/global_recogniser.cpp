@@ -212,6 +212,9 @@ class GlobalRecogniser final : public Recogniser {
         param_double("min_flatness_ratio", 0.8, 0.0, 1.0,
                      "objects whose points lie flatter than this share of their model's flattest "
                      "view are unknown (a disc or box face fitted by a fruit's cap); 0 = no check"),
+        param_double("flatness_elevation_window_deg", 15.0, 0.0, 90.0,
+                     "the flattest view is taken among the model's views seen from within this "
+                     "many degrees of the camera's elevation over the object; 0 = every view"),
         param_double("max_free_space_violation", 0.15, 0.0, 1.0,
                      "objects with a larger fraction of contradicted model points are unknown; "
                      "0 = no check"),
@@ -386,6 +389,7 @@ class GlobalRecogniser final : public Recogniser {
     max_free_space_violation_ = p.get_double("max_free_space_violation");
     max_overhang_ = p.get_double("max_overhang");
     min_flatness_ratio_ = p.get_double("min_flatness_ratio");
+    flatness_window_ = p.get_double("flatness_elevation_window_deg") * kPi / 180;
     auto kind = parse_descriptor(p.get_string("descriptor"));
     if (!kind) return kind.error();
     measure_.descriptor.kind = *kind;
@@ -420,8 +424,6 @@ class GlobalRecogniser final : public Recogniser {
     views_ = std::move(*built);
     model_axes_.clear();
     for (std::size_t m = 0; m < views_.library().models.size(); ++m) {
-      log().debug("model {}: flattest view {:.3f}", views_.model(static_cast<int>(m)).id,
-                  views_.flattest_view(static_cast<int>(m)));
       std::vector<Eigen::Vector3d> points;
       for (const auto& q : *views_.model(static_cast<int>(m)).cloud)
         points.push_back(q.getVector3fMap().cast<double>());
@@ -763,9 +765,10 @@ class GlobalRecogniser final : public Recogniser {
     }
     const View& v = *c.match.view;
     o.extra["flatness"] = std::to_string(m.flatness);
-    if (too_flat(v.model, m.flatness)) {
-      log().debug("cluster of {} points flatter ({:.3f}) than any view of {}: unknown",
-                  c.indices.size(), m.flatness, views_.model(v.model).id);
+    if (too_flat(v.model, m.flatness, table, middle(m, table))) {
+      log().debug(
+          "cluster of {} points flatter ({:.3f}) than the views of {} from the camera: unknown",
+          c.indices.size(), m.flatness, views_.model(v.model).id);
       return unknown();
     }
     const auto& model = views_.model(v.model);
@@ -966,7 +969,7 @@ class GlobalRecogniser final : public Recogniser {
         "violation {:.3f}, coverage {:.3f}",
         c.indices.size(), views_.model(best->model).id, f.inliers, f.rms, f.violated, covered);
     if (!passes(f) || f.violated > kAxisMaxViolation || covered < kAxisMinCoverage ||
-        too_flat(best->model, c.measurement.flatness))
+        too_flat(best->model, c.measurement.flatness, table, middle(c.measurement, table)))
       return std::nullopt;
     SceneObject o;
     o.colour = colour;
@@ -1067,7 +1070,7 @@ class GlobalRecogniser final : public Recogniser {
       const Fit f = fit(cloud, st.local, frame, table, st.model, leaning_, st.pose, 1.0);
       if (!passes(f) || (fallback_max_rmse_ > 0 && f.rms > fallback_max_rmse_) ||
           (fallback_max_free_space_ > 0 && f.violated > fallback_max_free_space_) ||
-          too_flat(st.model, flatness(*pp::extract(cloud, st.local))))
+          too_flat(st.model, flatness(*pp::extract(cloud, st.local)), table, f.pose.translation()))
         continue;
       double s = 1.0;
       Fit sized = f;
@@ -1208,7 +1211,8 @@ class GlobalRecogniser final : public Recogniser {
       // centre; a pear's or banana's pose it does not (slivers of pears sat 2 cm off).
       const bool partly_seen = d.visible < kFullySeen;
       if ((space_refused && !fallback_refit_) || (partly_seen && !views_.model(model).symmetric) ||
-          (fallback_max_rmse_ > 0 && d.rmse > fallback_max_rmse_) || too_flat(model, flat) ||
+          (fallback_max_rmse_ > 0 && d.rmse > fallback_max_rmse_) ||
+          too_flat(model, flat, table, d.pose * (d.scale * views_.model(model).box_centre)) ||
           d.colour < fallback_min_colour_) {
         log().debug(
             "fallback's {} refused: free-space violation {:.3f}, rmse {:.4f}, flatness {:.3f}, "
@@ -1643,12 +1647,23 @@ class GlobalRecogniser final : public Recogniser {
     return SizedFit{f, s};
   }
 
-  // Points flatter than `min_flatness_ratio` times the model's flattest view are not
-  // that model: a disc or a box face that a round model's cap fits.
-  bool too_flat(int model, double flatness) const {
-    const double flattest = views_.flattest_view(model);
-    return min_flatness_ratio_ > 0 && std::isfinite(flattest) &&
-           flatness < min_flatness_ratio_ * flattest;
+  // Where a measured cluster stands (robot frame): its centroid at half its height.
+  static Eigen::Vector3d middle(const Measurement& m, const TableFrame& table) {
+    return m.from_frame({m.centroid.x(), m.centroid.y(), m.height / 2}, table);
+  }
+
+  // Points at `at` (robot frame) flatter than `min_flatness_ratio` times the model's
+  // flattest view are not that model: a disc or a box face that a round model's cap
+  // fits. The views compared are those seen from about the camera's elevation over the
+  // object: an apple seen from straight above shows a shallow cap (flatness 0.16) that a
+  // camera 45 deg up never sees (0.24 or more), and a disc leaning on a pile reads 0.16.
+  bool too_flat(int model, double flatness, const TableFrame& table,
+                const Eigen::Vector3d& at) const {
+    if (min_flatness_ratio_ <= 0) return false;
+    const double up = (table.camera - at).normalized().dot(table.up.normalized());
+    const double flattest =
+        views_.flattest_view(model, std::asin(std::clamp(up, -1.0, 1.0)), flatness_window_);
+    return std::isfinite(flattest) && flatness < min_flatness_ratio_ * flattest;
   }
 
   bool passes(const Fit& f) const { return passes(f.inliers, f.violated, f.rms); }
@@ -1989,6 +2004,7 @@ class GlobalRecogniser final : public Recogniser {
   double colour_prior_ = 1.5;
   std::vector<Axis> model_axes_;  // each model cloud's principal axis (fit_along_axis)
   double min_flatness_ratio_ = 0.8;
+  double flatness_window_ = 15 * kPi / 180;  // rad
   double explain_distance_ = 0.01;
 };
 

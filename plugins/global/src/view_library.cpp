@@ -1,5 +1,7 @@
 #include "view_library.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <flann/flann.hpp>
 #include <fstream>
 #include <sstream>
@@ -10,7 +12,7 @@
 namespace sortcell::global {
 namespace {
 
-constexpr std::uint32_t kCacheVersion = 3;
+constexpr std::uint32_t kCacheVersion = 4;
 constexpr std::size_t kMaxBins = 100000;  // longest histogram a cache file may hold
 
 using scene::cache::get;
@@ -55,7 +57,7 @@ void write_cache(const std::filesystem::path& file, std::uint64_t key,
       put_vector(out, m.colour);
       put_vector(out, m.shape);
       put(out, m.flatness);
-      put(out, v.R_frame_model), put(out, v.centre_offset);
+      put(out, v.R_frame_model), put(out, v.centre_offset), put(out, v.elevation);
     }
   });
 }
@@ -77,7 +79,7 @@ bool read_cache(const std::filesystem::path& file, std::uint64_t key, std::size_
         !get(in, m.height) || !get(in, m.major) || !get(in, m.minor) || !get(in, m.axes) ||
         !get(in, m.centroid) || !get_vector(in, m.colour, kMaxBins) ||
         !get_vector(in, m.shape, kMaxBins) || !get(in, m.flatness) || !get(in, v.R_frame_model) ||
-        !get(in, v.centre_offset))
+        !get(in, v.centre_offset) || !get(in, v.elevation))
       return false;
     views.push_back(std::move(v));
   }
@@ -157,6 +159,8 @@ Result<ViewLibrary> ViewLibrary::build(scene::ModelLibrary library, const ViewOp
         table.camera = pose.translation();
         View v;
         v.model = static_cast<int>(m);
+        v.elevation = std::asin(
+            std::clamp((pose.translation() - model.box_centre).normalized().z(), -1.0, 1.0));
         v.measurement = measure(kept, table, measure_options);
         v.R_frame_model = v.measurement.axes.transpose();
         const Eigen::Vector3d f = v.measurement.to_frame(model.box_centre, table);
@@ -170,11 +174,8 @@ Result<ViewLibrary> ViewLibrary::build(scene::ModelLibrary library, const ViewOp
   }
   if (views.empty()) return make_error("no usable view of any model could be rendered");
 
-  lib.flattest_.assign(library.models.size(), std::numeric_limits<double>::infinity());
-  for (const auto& v : views) {
+  for (const auto& v : views)
     lib.shape_bins_ = std::max(lib.shape_bins_, v.measurement.shape.size());
-    lib.flattest_[v.model] = std::min(lib.flattest_[v.model], v.measurement.flatness);
-  }
   auto index = std::make_unique<Index>();
   for (const auto& v : views)
     for (double s : options.scales) {
@@ -193,6 +194,17 @@ Result<ViewLibrary> ViewLibrary::build(scene::ModelLibrary library, const ViewOp
   lib.index_ = std::move(index);
   lib.library_ = std::move(library);
   return lib;
+}
+
+double ViewLibrary::flattest_view(int index, double elevation, double window) const {
+  double near = std::numeric_limits<double>::infinity(), all = near;
+  for (const auto& v : views_) {
+    if (v.model != index) continue;
+    all = std::min(all, v.measurement.flatness);
+    if (window > 0 && std::abs(v.elevation - elevation) <= window)
+      near = std::min(near, v.measurement.flatness);
+  }
+  return std::isfinite(near) ? near : all;
 }
 
 std::vector<Match> ViewLibrary::nearest(const Measurement& cluster, int k) const {

@@ -34,6 +34,7 @@ struct View {
   Eigen::Matrix3d R_frame_model = Eigen::Matrix3d::Identity();
   Eigen::Vector3d centre_offset =
       Eigen::Vector3d::Zero();  // (lateral, depth) from the centroid, height
+  double elevation = 0.0;       // of the view's camera above the model's x-y plane (rad)
 };
 
 struct Match {
@@ -72,8 +73,10 @@ class ViewLibrary {
     return surface == ModelSurface::whole ? whole_[index].aligner : aligners_[index];
   }
   double model_bottom(int index) const { return bottoms_[index]; }
-  // The smallest flatness of the model's views (infinite when it has none).
-  double flattest_view(int index) const { return flattest_[index]; }
+  // The smallest flatness of the model's views seen from within `window` (rad) of
+  // `elevation` (of all its views when the window holds none or is not positive;
+  // infinite when it has none).
+  double flattest_view(int index, double elevation, double window) const;
   std::size_t size() const { return views_.size(); }
   bool loaded_from_cache() const { return from_cache_; }
 
@@ -81,7 +84,6 @@ class ViewLibrary {
   struct Index;
   scene::ModelLibrary library_;
   std::vector<double> bottoms_;
-  std::vector<double> flattest_;
   std::vector<ModelAligner> aligners_;
   struct Whole {  // a model's ModelSurface::whole and its aligner
     Cloud::ConstPtr cloud;

@@ -48,6 +48,11 @@
 // A flat red disc of H seed 6018 among fruit: the fallback fits a strawberry to its rim,
 // sunk half into the table, and that object must be refused.
 //
+// A red disc of H seed 9117 leaning on a mug, its face turned to the camera: its points
+// (flatness 0.16) are flatter than any view of the apple seen from about the camera's
+// elevation (0.24 or more), but not than the apple's cap seen from straight above
+// (0.16). Compared with the views from about the camera's elevation, it must be refused.
+//
 // A lemon of H seed 5010, fully in view, touching a box of nearly its colour: the
 // fallback names nothing in their cluster. Fitted from the seeds spread over it, the
 // lemon must be placed within 5 mm.
@@ -308,6 +313,16 @@ TEST_CASE("a fallback object sunk into the table is refused: a strawberry on a r
   };
   CHECK(named_on_disc("") == 0);
   CHECK(named_on_disc(", fallback_min_centre_height: 0") == 1);  // the test has teeth
+}
+
+TEST_CASE(
+    "a red disc leaning on a mug is refused: flatness against views from the camera's elevation") {
+  const render::SyntheticScene scene = rendered("H", 9117);
+  const Frame frame = frame_of(scene, "dataset H, seed 9117");
+  CHECK(named_on_distractors(scene, frame, "") == 0);
+  // The test has teeth: against the apple's flattest view from any elevation (its cap
+  // seen from straight above), the disc is an apple.
+  CHECK(named_on_distractors(scene, frame, ", flatness_elevation_window_deg: 0") == 1);
 }
 
 TEST_CASE("a cluster the fallback names nothing in is fitted from seeds: a lemon by a box") {
