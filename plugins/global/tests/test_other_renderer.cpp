@@ -19,7 +19,9 @@
 // In its "touching" scene of seed 14 a red can of an apple's size (7 x 7 x 6 cm) stands
 // among the fruit. Fitted from seeds, an apple model explains its points as closely as a
 // fruit's, but a third more of them lie on one plane (the lid) than of the apple's own
-// surface: it must not be named, and without that test it is.
+// surface: it must not be named. Its points also lie flatter than any apple view seen from
+// about the camera's elevation, so that test alone refuses it too; with both off it is
+// named.
 //
 // Needs /usr/bin/python3 with numpy, PIL and scipy (python3-numpy, python3-pil,
 // python3-scipy); skipped without.
@@ -137,5 +139,8 @@ TEST_CASE("a can of an apple's size and colour is not named apple: its lid is fl
   const auto scene = rendered(env, "touching", 14);
   if (!scene) return;
   CHECK(scored(env, *scene).distractors_named == 0);
-  CHECK(scored(env, *scene, ", seed_max_flat_excess: 0").distractors_named == 1);
+  CHECK(scored(env, *scene, ", seed_max_flat_excess: 0").distractors_named == 0);
+  CHECK(scored(env, *scene, ", flatness_elevation_window_deg: 0").distractors_named == 0);
+  CHECK(scored(env, *scene, ", seed_max_flat_excess: 0, flatness_elevation_window_deg: 0")
+            .distractors_named == 1);
 }
