@@ -1070,7 +1070,8 @@ class GlobalRecogniser final : public Recogniser {
       const Fit f = fit(cloud, st.local, frame, table, st.model, leaning_, st.pose, 1.0);
       if (!passes(f) || (fallback_max_rmse_ > 0 && f.rms > fallback_max_rmse_) ||
           (fallback_max_free_space_ > 0 && f.violated > fallback_max_free_space_) ||
-          too_flat(st.model, flatness(*pp::extract(cloud, st.local)), table, f.pose.translation()))
+          too_flat(st.model, flatness(*pp::extract(cloud, st.local)), table,
+                   f.pose * views_.model(st.model).box_centre))
         continue;
       double s = 1.0;
       Fit sized = f;
