@@ -1140,8 +1140,7 @@ class GlobalRecogniser final : public Recogniser {
     o.name = "unknown";
     o.colour = pp::measure_colour(cloud, c.indices).word;
     o.extents = Eigen::Vector3d(m.major, m.minor, m.height);
-    o.pose.translation() =
-        m.from_frame(Eigen::Vector3d(m.centroid.x(), m.centroid.y(), 0.5 * m.height), table);
+    o.pose.translation() = middle(m, table);
     o.confidence = 0.0;
     return o;
   }
