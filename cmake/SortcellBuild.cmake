@@ -23,7 +23,10 @@ if(SORTCELL_SANITIZE)
   add_compile_options(-O1 -g1)
 endif()
 if(SORTCELL_SANITIZE STREQUAL "thread")
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  # -Wno-tsan: Boost.Asio's thread pool (the global recogniser's) adds
+  # atomic_thread_fence around its handlers, which TSan does not model and GCC warns
+  # of; the pool's mutex-guarded queue orders the handlers for TSan anyway.
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -Wno-tsan)
   add_link_options(-fsanitize=thread)
 elseif(SORTCELL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -34,7 +34,7 @@ asan_tests=(understanding_tests topic_tree_tests topic_tree_contract test_canope
   sortcell_plugin_simulator)
 asan_ctest='^(understanding_tests|topic_tree_tests|topic_tree_contract|canopen.unit|simulator.contract|socketcan.contract|kernel|program.unit|kinematics.arm|robot_language.unit|test_robot_language_contract|test_text_contract|perception_tests|global_contract|global_nearest_grid_test|global_icp_test|synthetic.contract|pcd.contract|session)$'
 # Under ThreadSanitizer: the parts that run threads of their own (the socketcan bus,
-# the speech capture thread, the global recogniser's per-cluster threads).
+# the speech capture thread, the global recogniser's thread pool).
 tsan_tests=(test_canopen socketcan.contract test_speech_parts global_contract sortcell_plugin_global)
 tsan_ctest='^(canopen.unit|socketcan.contract|speech_parts|global_contract)$'
 sanitized() {  # NAME SANITIZER CTEST-REGEX TARGET...

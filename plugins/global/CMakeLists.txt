@@ -7,7 +7,8 @@ sortcell_add_plugin(global
     src/descriptors.cpp
     src/icp.cpp
     src/nearest_grid.cpp
-  LIBRARIES sortcell::perception sortcell::scene sortcell::localfeatures pcl_features pcl_filters pcl_kdtree pcl_search lz4)
+  LIBRARIES sortcell::perception sortcell::scene sortcell::localfeatures pcl_features pcl_filters pcl_kdtree pcl_search lz4
+            Boost::headers Threads::Threads)
 
 if(SORTCELL_BUILD_TESTS)
   add_subdirectory(tests)

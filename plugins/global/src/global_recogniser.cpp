@@ -8,11 +8,14 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <boost/asio/post.hpp>
+#include <boost/asio/thread_pool.hpp>
 #include <chrono>
 #include <cmath>
+#include <latch>
 #include <map>
+#include <memory>
 #include <optional>
-#include <thread>
 #include <unordered_set>
 
 #include "features.hpp"
@@ -79,20 +82,6 @@ Eigen::Isometry3d turned(const Eigen::Isometry3d& pose, const Eigen::Vector3d& c
 
 double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
-
-// Calls work(i) for i in [0, n) on up to `threads` threads (this one included),
-// each taking the next index as it finishes one.
-template <class Work>
-void for_each_index(std::size_t n, int threads, const Work& work) {
-  std::atomic<std::size_t> next{0};
-  auto run = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < n;) work(i);
-  };
-  std::vector<std::jthread> helpers;
-  for (std::size_t t = 1; t < std::min<std::size_t>(static_cast<std::size_t>(threads), n); ++t)
-    helpers.emplace_back(run);
-  run();
 }
 
 // Where a named object's model stands: robot point = pose * (scale * model point).
@@ -351,6 +340,8 @@ class GlobalRecogniser final : public Recogniser {
     colour_split_ = cluster_;
     colour_split_.chromaticity_tolerance = p.get_double("colour_split");
     threads_ = static_cast<int>(p.get_int("threads"));
+    pool_.reset();  // joins the last configuration's threads
+    if (threads_ > 1) pool_ = std::make_unique<boost::asio::thread_pool>(threads_ - 1);
     explain_rounds_ = static_cast<int>(p.get_int("explain_rounds"));
     fallback_max_rmse_ = p.get_double("fallback_max_rmse");
     fallback_min_colour_ = p.get_double("fallback_min_colour");
@@ -499,7 +490,7 @@ class GlobalRecogniser final : public Recogniser {
       SceneObject object;
     };
     std::vector<std::vector<Part>> named(clusters.size());
-    for_each_index(clusters.size(), threads_, [&](std::size_t i) {
+    for_each_index(clusters.size(), [&](std::size_t i) {
       if (context().stopping()) return;
       for (auto& c : classify(*cloud, clusters[i], table)) {
         SceneObject o = describe(*cloud, c, table, frame);
@@ -518,7 +509,7 @@ class GlobalRecogniser final : public Recogniser {
 
     if (fallback_) {
       std::vector<std::vector<SceneObject>> local(unexplained.size());
-      for_each_index(unexplained.size(), threads_, [&](std::size_t i) {
+      for_each_index(unexplained.size(), [&](std::size_t i) {
         if (!context().stopping()) local[i] = explain(*cloud, *unexplained[i], table, frame, 0);
       });
       for (auto& objects : local)
@@ -532,6 +523,28 @@ class GlobalRecogniser final : public Recogniser {
   }
 
  private:
+  // Calls work(i) for i in [0, n) on this thread and the pool's, each taking the next
+  // index as it finishes one. The pool's threads wait between frames: a thread started
+  // per frame began 1-4 ms late on the 2-core VMs while this one was busy (the scheduler
+  // queued it behind its parent), one woken from waiting within microseconds.
+  template <class Work>
+  void for_each_index(std::size_t n, const Work& work) const {
+    std::atomic<std::size_t> next{0};
+    auto run = [&] {
+      for (std::size_t i; (i = next.fetch_add(1)) < n;) work(i);
+    };
+    const std::size_t helpers =
+        pool_ ? std::min(static_cast<std::size_t>(threads_ - 1), n > 0 ? n - 1 : 0) : 0;
+    std::latch done(static_cast<std::ptrdiff_t>(helpers));
+    for (std::size_t t = 0; t < helpers; ++t)
+      boost::asio::post(*pool_, [&] {
+        run();
+        done.count_down();
+      });
+    run();
+    done.wait();
+  }
+
   // Outline pixels that show what lies beyond a cluster leave it and the frame: a depth
   // that bled over an edge is no measurement of either surface.
   void peel_mixed_outlines(const Cloud& image, pp::Clusters& clusters) {
@@ -1983,6 +1996,7 @@ class GlobalRecogniser final : public Recogniser {
   int max_split_ = 1;
   pp::ClusterOptions colour_split_;  // chromaticity_tolerance 0: no colour split
   int threads_ = 2;
+  std::unique_ptr<boost::asio::thread_pool> pool_;  // threads_ - 1 helpers; none for 1
   int explain_rounds_ = 1;
   double fallback_max_rmse_ = 0.003;
   double fallback_min_colour_ = 0.6;
