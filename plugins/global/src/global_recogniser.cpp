@@ -525,7 +525,7 @@ class GlobalRecogniser final : public Recogniser {
  private:
   // Calls work(i) for i in [0, n) on this thread and the pool's, each taking the next
   // index as it finishes one. The pool's threads wait between frames: a thread started
-  // per frame began 1-4 ms late on the 2-core VMs while this one was busy (the scheduler
+  // per frame began 0.8-4 ms late on the 2-core VMs while this one was busy (the scheduler
   // queued it behind its parent), one woken from waiting within microseconds.
   template <class Work>
   void for_each_index(std::size_t n, const Work& work) const {
