@@ -29,14 +29,15 @@ step "out-of-tree plugin example"
 asan_tests=(understanding_tests topic_tree_tests topic_tree_contract test_canopen simulator.contract
   socketcan.contract test_kernel test_program test_kinematics test_robot_language
   test_robot_language_contract test_text_contract perception_tests global_contract
-  global_nearest_grid_test global_icp_test synthetic.contract pcd.contract test_session sortcell_plugin_global sortcell_plugin_synthetic
+  global_nearest_grid_test global_icp_test global_worker_pool_test synthetic.contract pcd.contract test_session sortcell_plugin_global sortcell_plugin_synthetic
   sortcell_plugin_text sortcell_plugin_topic-tree sortcell_plugin_robot-language
   sortcell_plugin_simulator)
-asan_ctest='^(understanding_tests|topic_tree_tests|topic_tree_contract|canopen.unit|simulator.contract|socketcan.contract|kernel|program.unit|kinematics.arm|robot_language.unit|test_robot_language_contract|test_text_contract|perception_tests|global_contract|global_nearest_grid_test|global_icp_test|synthetic.contract|pcd.contract|session)$'
+asan_ctest='^(understanding_tests|topic_tree_tests|topic_tree_contract|canopen.unit|simulator.contract|socketcan.contract|kernel|program.unit|kinematics.arm|robot_language.unit|test_robot_language_contract|test_text_contract|perception_tests|global_contract|global_nearest_grid_test|global_icp_test|global_worker_pool_test|synthetic.contract|pcd.contract|session)$'
 # Under ThreadSanitizer: the parts that run threads of their own (the socketcan bus,
 # the speech capture thread, the global recogniser's thread pool).
-tsan_tests=(test_canopen socketcan.contract test_speech_parts global_contract sortcell_plugin_global)
-tsan_ctest='^(canopen.unit|socketcan.contract|speech_parts|global_contract)$'
+tsan_tests=(test_canopen socketcan.contract test_speech_parts global_contract global_worker_pool_test
+  sortcell_plugin_global)
+tsan_ctest='^(canopen.unit|socketcan.contract|speech_parts|global_contract|global_worker_pool_test)$'
 sanitized() {  # NAME SANITIZER CTEST-REGEX TARGET...
   local dir="${build}-$1" sanitizer="$2" regex="$3"
   shift 3

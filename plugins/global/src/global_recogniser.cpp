@@ -7,12 +7,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
-#include <atomic>
-#include <boost/asio/post.hpp>
-#include <boost/asio/thread_pool.hpp>
 #include <chrono>
 #include <cmath>
-#include <latch>
 #include <map>
 #include <memory>
 #include <optional>
@@ -25,6 +21,7 @@
 #include "sortcell/recogniser.hpp"
 #include "sortcell/scene/model_library.hpp"
 #include "view_library.hpp"
+#include "worker_pool.hpp"
 
 namespace sortcell::global {
 namespace {
@@ -341,7 +338,7 @@ class GlobalRecogniser final : public Recogniser {
     colour_split_.chromaticity_tolerance = p.get_double("colour_split");
     threads_ = static_cast<int>(p.get_int("threads"));
     pool_.reset();  // joins the last configuration's threads
-    if (threads_ > 1) pool_ = std::make_unique<boost::asio::thread_pool>(threads_ - 1);
+    pool_ = std::make_unique<WorkerPool>(static_cast<std::size_t>(threads_ - 1));
     explain_rounds_ = static_cast<int>(p.get_int("explain_rounds"));
     fallback_max_rmse_ = p.get_double("fallback_max_rmse");
     fallback_min_colour_ = p.get_double("fallback_min_colour");
@@ -490,7 +487,7 @@ class GlobalRecogniser final : public Recogniser {
       SceneObject object;
     };
     std::vector<std::vector<Part>> named(clusters.size());
-    for_each_index(clusters.size(), [&](std::size_t i) {
+    pool_->for_each_index(clusters.size(), [&](std::size_t i) {
       if (context().stopping()) return;
       for (auto& c : classify(*cloud, clusters[i], table)) {
         SceneObject o = describe(*cloud, c, table, frame);
@@ -509,7 +506,7 @@ class GlobalRecogniser final : public Recogniser {
 
     if (fallback_) {
       std::vector<std::vector<SceneObject>> local(unexplained.size());
-      for_each_index(unexplained.size(), [&](std::size_t i) {
+      pool_->for_each_index(unexplained.size(), [&](std::size_t i) {
         if (!context().stopping()) local[i] = explain(*cloud, *unexplained[i], table, frame, 0);
       });
       for (auto& objects : local)
@@ -523,28 +520,6 @@ class GlobalRecogniser final : public Recogniser {
   }
 
  private:
-  // Calls work(i) for i in [0, n) on this thread and the pool's, each taking the next
-  // index as it finishes one. The pool's threads wait between frames: a thread started
-  // per frame began 0.8-4 ms late on the 2-core VMs while this one was busy (the scheduler
-  // queued it behind its parent), one woken from waiting within microseconds.
-  template <class Work>
-  void for_each_index(std::size_t n, const Work& work) const {
-    std::atomic<std::size_t> next{0};
-    auto run = [&] {
-      for (std::size_t i; (i = next.fetch_add(1)) < n;) work(i);
-    };
-    const std::size_t helpers =
-        pool_ ? std::min(static_cast<std::size_t>(threads_ - 1), n > 0 ? n - 1 : 0) : 0;
-    std::latch done(static_cast<std::ptrdiff_t>(helpers));
-    for (std::size_t t = 0; t < helpers; ++t)
-      boost::asio::post(*pool_, [&] {
-        run();
-        done.count_down();
-      });
-    run();
-    done.wait();
-  }
-
   // Outline pixels that show what lies beyond a cluster leave it and the frame: a depth
   // that bled over an edge is no measurement of either surface.
   void peel_mixed_outlines(const Cloud& image, pp::Clusters& clusters) {
@@ -1996,7 +1971,7 @@ class GlobalRecogniser final : public Recogniser {
   int max_split_ = 1;
   pp::ClusterOptions colour_split_;  // chromaticity_tolerance 0: no colour split
   int threads_ = 2;
-  std::unique_ptr<boost::asio::thread_pool> pool_;  // threads_ - 1 helpers; none for 1
+  std::unique_ptr<WorkerPool> pool_ = std::make_unique<WorkerPool>(0);  // threads_ - 1 helpers
   int explain_rounds_ = 1;
   double fallback_max_rmse_ = 0.003;
   double fallback_min_colour_ = 0.6;

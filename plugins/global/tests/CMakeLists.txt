@@ -17,6 +17,12 @@ target_link_libraries(global_nearest_grid_test PRIVATE sortcell::conformance sor
 sortcell_target_defaults(global_nearest_grid_test)
 add_test(NAME global_nearest_grid_test COMMAND global_nearest_grid_test)
 
+add_executable(global_worker_pool_test test_worker_pool.cpp)
+target_link_libraries(global_worker_pool_test PRIVATE doctest::doctest Boost::headers Threads::Threads)
+sortcell_target_defaults(global_worker_pool_test)
+add_test(NAME global_worker_pool_test COMMAND global_worker_pool_test)
+set_tests_properties(global_worker_pool_test PROPERTIES TIMEOUT 60)
+
 add_executable(global_icp_test test_icp.cpp ../src/icp.cpp ../src/nearest_grid.cpp)
 target_link_libraries(global_icp_test PRIVATE sortcell::conformance sortcell::scene
                       sortcell::perception pcl_features pcl_search pcl_kdtree)
