@@ -1971,7 +1971,8 @@ class GlobalRecogniser final : public Recogniser {
   int max_split_ = 1;
   pp::ClusterOptions colour_split_;  // chromaticity_tolerance 0: no colour split
   int threads_ = 2;
-  std::unique_ptr<WorkerPool> pool_ = std::make_unique<WorkerPool>(0);  // threads_ - 1 helpers
+  // threads_ - 1 helpers once configured (none before: a plugin only listed starts none)
+  std::unique_ptr<WorkerPool> pool_ = std::make_unique<WorkerPool>(0);
   int explain_rounds_ = 1;
   double fallback_max_rmse_ = 0.003;
   double fallback_min_colour_ = 0.6;
