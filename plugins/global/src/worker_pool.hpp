@@ -1,7 +1,8 @@
 // Threads started once that share out the indices of a loop with its caller, call after
 // call. Threads started per call began 0.8-4 ms late on the 2-core VMs while the caller
-// was busy (the scheduler queued them behind it); threads that wait between calls are
-// woken within microseconds.
+// was busy (the scheduler queued them behind it). Threads that wait between calls woke
+// within microseconds once the caller had run for a while; a call made right after the
+// caller itself woke could still wait milliseconds (docs/recognition-history.md, session 30).
 #pragma once
 
 #include <algorithm>
