@@ -5,6 +5,8 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "descriptors.hpp"
@@ -19,6 +21,10 @@ struct TableFrame {
   double offset = 0.0;  // height above the table of p: up.p + offset
   Eigen::Vector3d camera = Eigen::Vector3d::Zero();
   double height(const Eigen::Vector3d& p) const { return up.dot(p) + offset; }
+  // The camera's elevation over p (rad): the angle of p -> camera above the table's plane.
+  double camera_elevation(const Eigen::Vector3d& p) const {
+    return std::asin(std::clamp((camera - p).normalized().dot(up.normalized()), -1.0, 1.0));
+  }
 };
 
 struct Measurement {

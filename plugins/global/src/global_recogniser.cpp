@@ -1648,9 +1648,8 @@ class GlobalRecogniser final : public Recogniser {
   bool too_flat(int model, double flatness, const TableFrame& table,
                 const Eigen::Vector3d& at) const {
     if (min_flatness_ratio_ <= 0) return false;
-    const double up = (table.camera - at).normalized().dot(table.up.normalized());
     const double flattest =
-        views_.flattest_view(model, std::asin(std::clamp(up, -1.0, 1.0)), flatness_window_);
+        views_.flattest_view(model, table.camera_elevation(at), flatness_window_);
     return std::isfinite(flattest) && flatness < min_flatness_ratio_ * flattest;
   }
 

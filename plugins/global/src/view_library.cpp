@@ -159,8 +159,7 @@ Result<ViewLibrary> ViewLibrary::build(scene::ModelLibrary library, const ViewOp
         table.camera = pose.translation();
         View v;
         v.model = static_cast<int>(m);
-        v.elevation = std::asin(
-            std::clamp((pose.translation() - model.box_centre).normalized().z(), -1.0, 1.0));
+        v.elevation = table.camera_elevation(model.box_centre);
         v.measurement = measure(kept, table, measure_options);
         v.R_frame_model = v.measurement.axes.transpose();
         const Eigen::Vector3d f = v.measurement.to_frame(model.box_centre, table);
