@@ -796,7 +796,7 @@ class GlobalRecogniser final : public Recogniser {
       // the model resting on the table both ways, and keep the best fit after ICP.
       // "Symmetric" models get the same: a carambola on its side is not symmetric
       // about the vertical.
-      const Eigen::Vector3d centre = pose * (s * model.box_centre);
+      const Eigen::Vector3d centre = box_centre_at(v.model, pose, s);
       std::vector<Eigen::Isometry3d> starts{pose, turned(pose, centre, table.up, kPi)};
       // The model as it rests (its z up, as it was modelled on a table), its long side
       // along the cluster's, and across it: the views sample the yaw only coarsely, and
@@ -850,6 +850,12 @@ class GlobalRecogniser final : public Recogniser {
     return o;
   }
 
+  // Where the box centre of `model` lies (robot frame) when placed at `pose` (model frame ->
+  // robot frame) and scale s.
+  Eigen::Vector3d box_centre_at(int model, const Eigen::Isometry3d& pose, double s) const {
+    return pose * (s * views_.model(model).box_centre);
+  }
+
   // `o` as the model `model` at `pose` (model frame -> robot frame) and scale s.
   void name_as(SceneObject& o, int model, const Eigen::Isometry3d& pose, double s) const {
     const auto& m = views_.model(model);
@@ -860,7 +866,7 @@ class GlobalRecogniser final : public Recogniser {
     o.extents = s * m.extents;
     o.size_class = m.size_class_of(o.extents.maxCoeff());
     o.pose.linear() = pose.linear();
-    o.pose.translation() = pose * (s * m.box_centre);
+    o.pose.translation() = box_centre_at(model, pose, s);
   }
 
   // The principal axis of points (mean, unit axis, its length between the measure's
@@ -1059,7 +1065,7 @@ class GlobalRecogniser final : public Recogniser {
       if (!passes(f) || (fallback_max_rmse_ > 0 && f.rms > fallback_max_rmse_) ||
           (fallback_max_free_space_ > 0 && f.violated > fallback_max_free_space_) ||
           too_flat(st.model, flatness(*pp::extract(cloud, st.local)), table,
-                   f.pose * views_.model(st.model).box_centre))
+                   box_centre_at(st.model, f.pose, 1.0)))
         continue;
       double s = 1.0;
       Fit sized = f;
@@ -1200,7 +1206,7 @@ class GlobalRecogniser final : public Recogniser {
       const bool partly_seen = d.visible < kFullySeen;
       if ((space_refused && !fallback_refit_) || (partly_seen && !views_.model(model).symmetric) ||
           (fallback_max_rmse_ > 0 && d.rmse > fallback_max_rmse_) ||
-          too_flat(model, flat, table, d.pose * (d.scale * views_.model(model).box_centre)) ||
+          too_flat(model, flat, table, box_centre_at(model, d.pose, d.scale)) ||
           d.colour < fallback_min_colour_) {
         log().debug(
             "fallback's {} refused: free-space violation {:.3f}, rmse {:.4f}, flatness {:.3f}, "
@@ -1339,7 +1345,7 @@ class GlobalRecogniser final : public Recogniser {
   // disc sits half in the table.
   bool sunk_into_table(const TableFrame& table, const Placement& p) const {
     const auto& m = views_.model(p.model);
-    const double centre_height = table.height(p.pose * (p.scale * m.box_centre));
+    const double centre_height = table.height(box_centre_at(p.model, p.pose, p.scale));
     if (centre_height >= fallback_min_centre_height_ * p.scale * m.extents.minCoeff()) return false;
     log().debug("{} refused: its centre {:.4f} m above the table, sunk into it", m.id,
                 centre_height);
@@ -1613,7 +1619,7 @@ class GlobalRecogniser final : public Recogniser {
     if (static_cast<int>(indices.size()) < cluster_.min_size) return std::nullopt;
     std::vector<Eigen::Isometry3d> starts{pose};
     if (!views_.model(model).symmetric) {
-      const Eigen::Vector3d centre = pose * (s * views_.model(model).box_centre);
+      const Eigen::Vector3d centre = box_centre_at(model, pose, s);
       for (double angle : {kPi, kPi / 2, -kPi / 2})
         starts.push_back(turned(pose, centre, table.up, angle));
       // An elongated fruit the pipeline raised above the table (a banana in a pile) is
@@ -1781,7 +1787,7 @@ class GlobalRecogniser final : public Recogniser {
     any_plane.min_inlier_fraction = 0;
     const auto seen = pp::fit_plane(cloud, points, any_plane);
     const auto& model = views_.model(at.model);
-    const Eigen::Vector3d centre = at.pose * (at.scale * model.box_centre);
+    const Eigen::Vector3d centre = box_centre_at(at.model, at.pose, at.scale);
     pp::Positions turned;  // the model's half facing the camera
     for (const auto& q : *model.cloud) {
       const Eigen::Vector3d w = at.pose * (at.scale * q.getVector3fMap().cast<double>());
